@@ -1,0 +1,5 @@
+find_package(CLI11 2 REQUIRED)
+add_executable(legsync_cli main.cpp commands.cpp)
+set_target_properties(legsync_cli PROPERTIES OUTPUT_NAME legsync RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(legsync_cli PRIVATE legsync::legsync CLI11::CLI11 legsync_warnings)
+install(TARGETS legsync_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

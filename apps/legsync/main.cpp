@@ -1,0 +1,64 @@
+// legsync: simulate, check and plot master-slave synchronization of planar two-link legs.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "legsync/io/summary_json.hpp"
+
+int main(int argc, char** argv) {
+  using namespace legsync::cli;
+  CLI::App app{
+      "legsync: a prosthetic leg (slave) synchronized with a natural leg (master), both planar "
+      "two-link legs under sliding-mode control (Ramirez-Ramirez et al.). `legsync run` reproduces "
+      "the paper's section 6; `legsync COMMAND --help` documents each command."};
+  app.set_version_flag("--version", std::string("legsync ") + legsync::version());
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_app = app.add_subcommand(
+      "run", "Simulate a scenario and write timeseries.csv, summary.json and the paper's figures 3-5");
+  run_app->add_option("scenario", run.scenario, "Scenario file (TOML, docs/scenario.md); default: the "
+                                                "embedded paper scenario (`legsync scenario paper`)");
+  run_app->add_option("-o,--out", run.out, "Output folder, created if missing")->capture_default_str();
+  run_app->add_flag("--no-figures", [&](std::int64_t) { run.figures = false; },
+                    "Skip the PNG figures (no gnuplot needed)");
+  run_app->add_flag("-q,--quiet", run.quiet, "Print nothing but errors");
+  run_app->add_option("--rtol", run.rtol, "Override simulation.rtol (dopri5)");
+  run_app->add_option("--atol", run.atol, "Override simulation.atol (dopri5)");
+  run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (dopri5)");
+  run_app->add_option("--step", run.step, "Override simulation.step, s (rk4)");
+
+  CheckOptions check;
+  CLI::App* check_app = app.add_subcommand(
+      "check", "Validate a scenario without running it; print both legs' base parameters, the eq. 28 "
+               "gains and whether each pbar bounds its leg's |p|");
+  check_app->add_option("scenario", check.scenario, "Scenario file; default: the embedded paper scenario");
+  check_app->add_flag("--along-run", check.along_run,
+                      "Also simulate (no files written) and give the eq. 28 gains with |Y| bounded "
+                      "along the closed-loop run, transient included");
+
+  std::string which;
+  CLI::App* scenario_app =
+      app.add_subcommand("scenario", "Print an embedded scenario, ready to copy and edit");
+  scenario_app->add_option("name", which, "Which scenario: paper")
+      ->required()
+      ->check(CLI::IsMember({"paper"}));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  if (run_app->parsed()) return run_command(run);
+  if (check_app->parsed()) return check_command(check);
+  if (scenario_app->parsed()) return scenario_command(which);
+  return kExitBadInput;
+}

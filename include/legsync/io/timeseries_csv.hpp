@@ -1,0 +1,19 @@
+// timeseries.csv (SCENARIO.md, "Result files"): shortest round-trip doubles, one write.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "legsync/sim/output_row.hpp"
+
+namespace legsync {
+
+/// The CSV text: the header of kTimeseriesColumns, then one line per row, every number the
+/// shortest decimal that reads back to the same double (std::to_chars).
+[[nodiscard]] std::string format_timeseries_csv(const std::vector<OutputRow>& rows);
+
+/// Writes format_timeseries_csv(rows) atomically to `path` (OutputError on failure).
+void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows);
+
+}  // namespace legsync

@@ -1,0 +1,98 @@
+// Everything a run needs (SCENARIO.md): one struct with documented defaults and one
+// `validate` that names every violated rule by its scenario key.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "legsync/control/sliding_mode.hpp"
+#include "legsync/model/leg_model.hpp"
+#include "legsync/trajectory/circle.hpp"
+
+namespace legsync {
+
+/// Bad input: names the scenario key (e.g. "slave.controller.k") and what was expected.
+class ScenarioError : public std::invalid_argument {
+ public:
+  ScenarioError(std::string key, const std::string& message)
+      : std::invalid_argument(key.empty() ? message : key + ": " + message), key_(std::move(key)) {}
+  [[nodiscard]] const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string key_;
+};
+
+enum class IntegratorKind {
+  dopri5,  ///< adaptive Dormand-Prince 5(4), ode45's semantics
+  rk4,     ///< classic fixed-step Runge-Kutta 4
+};
+
+/// [simulation]
+struct SimulationSettings {
+  double duration = 15.0;                     ///< s, > 0
+  IntegratorKind integrator = IntegratorKind::dopri5;
+  std::optional<double> rtol;                 ///< relative tolerance; required for dopri5
+  std::optional<double> atol;                 ///< absolute tolerance (rad, rad/s); required for dopri5
+  std::optional<double> max_step;             ///< s; dopri5 only; default a tenth of the run (ode45)
+  std::optional<double> step;                 ///< s; required for rk4
+  double output_dt = 0.001;                   ///< s, spacing of timeseries.csv rows
+};
+
+enum class SyncMode {
+  phase,       ///< slave reference = master now (sit, stand, jump)
+  anti_phase,  ///< slave reference = master half a period ago (walking, running)
+};
+
+/// [sync]
+struct SyncSettings {
+  SyncMode mode = SyncMode::phase;
+  std::optional<double> period;  ///< s; anti-phase only; default the trajectory's own period
+};
+
+/// [master] or [slave]: a leg, its controller and its initial state.
+struct LegSetup {
+  LegModel leg;
+  SlidingModeParameters controller;
+  /// Whether the scenario gave `pbar` and `xi` (always so for a regressor gain); `check`
+  /// otherwise designs eq. 28 gains with default_pbar and kDefaultXi.
+  bool bounds_given = false;
+  Vector2 initial_q = Vector2::Zero();   ///< rad
+  Vector2 initial_dq = Vector2::Zero();  ///< rad/s
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  SimulationSettings simulation;
+  CirclePath trajectory;
+  SyncSettings sync;
+  LegSetup master;
+  LegSetup slave;
+  double sync_tolerance = 0.01;  ///< fraction of each joint signal's amplitude (metrics)
+
+  /// The delay of the slave's reference behind the master: 0 in phase, period / 2 in
+  /// anti-phase, s.
+  [[nodiscard]] double delay() const noexcept;
+  /// The anti-phase period: sync.period, or the trajectory's own.
+  [[nodiscard]] double period() const noexcept;
+};
+
+/// Throws ScenarioError at the first violated rule of SCENARIO.md that is not about the
+/// file's syntax (those the reader checks): ranges, required keys of the chosen integrator
+/// and gain, and a path every point of which the master can reach away from singularities.
+/// Returns warnings: settings that are allowed but probably not meant (a key the chosen
+/// integrator ignores, a pbar that does not bound the leg's |p|: MODEL.md erratum 6).
+std::vector<std::string> validate(const Scenario& scenario);
+
+/// validate() without the path check (make_trajectory does that, once, for a run).
+std::vector<std::string> validate_settings(const Scenario& scenario);
+
+/// The whole path checked: builds the master's joint-space trajectory, or throws
+/// ScenarioError on key "trajectory" naming the time and point that cannot be followed.
+[[nodiscard]] CircleTrajectory make_trajectory(const Scenario& scenario);
+
+[[nodiscard]] std::string_view to_string(IntegratorKind kind) noexcept;
+[[nodiscard]] std::string_view to_string(SyncMode mode) noexcept;
+
+}  // namespace legsync

@@ -1,0 +1,78 @@
+// The master-slave closed loop as a system x' = f(t, x) (the Odeint "system" half), with
+// SCENARIO.md's rules for the slave's reference in phase and in anti-phase.
+#pragma once
+
+#include <vector>
+
+#include "legsync/control/gain_design.hpp"
+#include "legsync/control/sliding_mode.hpp"
+#include "legsync/scenario/scenario.hpp"
+#include "legsync/sim/dense_step.hpp"
+#include "legsync/sim/output_row.hpp"
+#include "legsync/trajectory/circle.hpp"
+
+namespace legsync {
+
+/// x = [q_m1, q_m2, dq_m1, dq_m2, q_s1, q_s2, dq_s1, dq_s2].
+using ClosedLoopState = StateVector<8>;
+/// The master's part of x: [q_m, dq_m].
+using MasterState = StateVector<4>;
+
+/// The master's past, from the dense output of accepted steps, for the delayed reference.
+class MasterHistory {
+ public:
+  void append(const DenseStep<8>& step) { steps_.push_back(step.head<4>()); }
+  /// x_m(t) for t within the recorded steps (clamped to them).
+  [[nodiscard]] MasterState at(double t) const noexcept;
+  [[nodiscard]] bool empty() const noexcept { return steps_.empty(); }
+
+ private:
+  std::vector<DenseStep<4>> steps_;
+  mutable std::size_t cursor_ = 0;  // the last step found: queries move forward in time
+};
+
+/// Everything the closed loop computes at one instant.
+struct ClosedLoopEvaluation {
+  DesiredState desired;          ///< the master's desired path point
+  SlidingModeOutput master;      ///< master control law
+  SlidingModeOutput slave;       ///< slave control law
+  JointReference slave_reference;
+  Vector2 master_acceleration;   ///< ddq_m, rad/s^2
+  Vector2 slave_acceleration;    ///< ddq_s, rad/s^2
+};
+
+class ClosedLoop {
+ public:
+  /// `history` must outlive the loop and hold the master's past by the time it is needed
+  /// (anti-phase only: t - delay must lie inside it); it may be null in phase.
+  ClosedLoop(const Scenario& scenario, const CircleTrajectory& trajectory,
+             const MasterHistory* history);
+
+  /// dx/dt.
+  void operator()(double t, const ClosedLoopState& x, ClosedLoopState& dxdt) noexcept;
+
+  [[nodiscard]] ClosedLoopEvaluation evaluate(double t, const ClosedLoopState& x) const noexcept;
+  /// The output row at (t, x); widens the regressor bounds along the run.
+  [[nodiscard]] OutputRow observe(double t, const ClosedLoopState& x);
+
+  [[nodiscard]] const RegressorBound& master_regressor_bound() const noexcept { return master_bound_; }
+  [[nodiscard]] const RegressorBound& slave_regressor_bound() const noexcept { return slave_bound_; }
+  [[nodiscard]] double delay() const noexcept { return delay_; }
+
+ private:
+  /// The master's control and acceleration at (t, x_m).
+  void master_dynamics(double t, const MasterState& xm, DesiredState& desired,
+                       SlidingModeOutput& control, Vector2& acceleration) const noexcept;
+  [[nodiscard]] JointReference delayed_master_reference(double t) const noexcept;
+
+  const CircleTrajectory& trajectory_;
+  LegModel master_leg_, slave_leg_;
+  SlidingModeParameters master_control_, slave_control_;
+  SyncMode mode_;
+  double delay_;
+  Vector2 master_initial_q_;
+  const MasterHistory* history_;
+  RegressorBound master_bound_, slave_bound_;
+};
+
+}  // namespace legsync

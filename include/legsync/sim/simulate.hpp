@@ -1,0 +1,40 @@
+// A whole run of a scenario: the checked scenario in, the output rows and statistics out.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "legsync/control/gain_design.hpp"
+#include "legsync/scenario/scenario.hpp"
+#include "legsync/sim/dense_step.hpp"
+#include "legsync/sim/output_row.hpp"
+
+namespace legsync {
+
+struct SimulationResult {
+  std::vector<OutputRow> rows;       ///< one per output time (output_times)
+  IntegratorStatistics statistics;   ///< accepted steps, rejections, rhs evaluations
+  double wall_time_s = 0.0;          ///< the simulation itself (SCENARIO.md's wall_time_s)
+  double delay = 0.0;                ///< the slave reference's delay, s
+  RegressorBound master_regressor_bound;  ///< |Y|, |w| of the master along the run's rows
+  RegressorBound slave_regressor_bound;   ///< the same for the slave
+  std::vector<std::string> warnings;      ///< from validate()
+};
+
+struct SimulationOptions {
+  /// Called after every accepted step with the time reached, s (for progress reports).
+  std::function<void(double time)> progress;
+};
+
+/// The output times: 0, output_dt, 2 output_dt, ... and duration exactly as the last (when
+/// duration is not a whole multiple of output_dt, the last interval is shorter).
+[[nodiscard]] std::vector<double> output_times(double duration, double output_dt);
+
+/// Validates the scenario (ScenarioError), checks the path, and integrates the closed loop
+/// from 0 to duration. In anti-phase the run is split at every multiple of the delay so the
+/// delayed reference's jump at t = delay, and its echoes, fall on step boundaries (the
+/// method of steps). Throws IntegrationError when the run fails mid-way.
+[[nodiscard]] SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options = {});
+
+}  // namespace legsync

@@ -1,0 +1,39 @@
+set(paper_scenario_source ${CMAKE_CURRENT_BINARY_DIR}/paper_scenario_text.cpp)
+add_custom_command(
+  OUTPUT ${paper_scenario_source}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/scenarios/paper.toml
+          -DOUTPUT=${paper_scenario_source} -DNAMESPACE=legsync::detail -DSYMBOL=kPaperScenarioText
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/paper.toml ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding scenarios/paper.toml")
+
+add_library(legsync
+  model/leg_model.cpp
+  trajectory/circle.cpp
+  control/sliding_mode.cpp
+  control/gain_design.cpp
+  scenario/scenario.cpp
+  sim/integration_error.cpp
+  sim/closed_loop.cpp
+  sim/simulate.cpp
+  metrics/sync_metrics.cpp
+  io/scenario_reader.cpp
+  io/paper_scenario.cpp
+  io/atomic_file.cpp
+  io/timeseries_csv.cpp
+  io/csv_table.cpp
+  io/summary_json.cpp
+  plot/figures.cpp
+  ${paper_scenario_source})
+add_library(legsync::legsync ALIAS legsync)
+set_target_properties(legsync PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME legsync)
+target_include_directories(legsync PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(legsync PUBLIC cxx_std_20)
+target_link_libraries(legsync PUBLIC Eigen3::Eigen
+                              PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+                                      $<BUILD_INTERFACE:legsync_warnings>)
+target_compile_definitions(legsync PRIVATE LEGSYNC_VERSION="${PROJECT_VERSION}")
+install(TARGETS legsync EXPORT legsyncTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,299 @@
+#include "legsync/io/scenario_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <toml++/toml.h>
+
+namespace legsync {
+namespace {
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+/// One TOML table being read: its dotted path, and the keys it allows.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string path) : table_(table), path_(std::move(path)) {}
+
+  [[nodiscard]] std::string key(std::string_view name) const {
+    return path_.empty() ? std::string(name) : path_ + "." + std::string(name);
+  }
+
+  /// Refuses any key not in `allowed`.
+  void allow_only(std::initializer_list<std::string_view> allowed) const {
+    const std::set<std::string_view> names(allowed);
+    for (const auto& [name, node] : table_) {
+      if (names.count(name.str()) == 0) {
+        std::string list;
+        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(key(name.str()), node, "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  /// The table's own dotted path, e.g. "master.leg".
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+  [[nodiscard]] bool has(std::string_view name) const { return table_.contains(name); }
+
+  [[nodiscard]] const toml::node& require(std::string_view name, std::string_view expected) const {
+    const toml::node* node = table_.get(name);
+    if (node == nullptr) {
+      throw ScenarioError(key(name), "missing required key (expected " + std::string(expected) + ")" +
+                                         where(table_));
+    }
+    return *node;
+  }
+
+  [[nodiscard]] TableReader table(std::string_view name, bool required = true) const {
+    static const toml::table empty;
+    const toml::node* node = table_.get(name);
+    if (node == nullptr) {
+      if (required) throw ScenarioError(key(name), "missing required table [" + key(name) + "]");
+      return {empty, key(name)};
+    }
+    if (!node->is_table()) fail(key(name), *node, "expected a table, got " + type_name(*node));
+    return {*node->as_table(), key(name)};
+  }
+
+  [[nodiscard]] double number(std::string_view name) const {
+    return as_number(require(name, "a number"), key(name));
+  }
+  [[nodiscard]] std::optional<double> optional_number(std::string_view name) const {
+    if (!has(name)) return std::nullopt;
+    return number(name);
+  }
+
+  [[nodiscard]] std::string string(std::string_view name,
+                                   std::initializer_list<std::string_view> choices) const {
+    std::string list;
+    for (std::string_view c : choices) list += (list.empty() ? "\"" : " | \"") + std::string(c) + "\"";
+    const toml::node& node = require(name, list);
+    if (!node.is_string()) fail(key(name), node, "expected " + list + ", got " + type_name(node));
+    const std::string value = node.as_string()->get();
+    for (std::string_view c : choices) {
+      if (value == c) return value;
+    }
+    fail(key(name), node, "got \"" + value + "\", expected " + list);
+  }
+
+  [[nodiscard]] std::string optional_string(std::string_view name, const std::string& fallback) const {
+    const toml::node* node = table_.get(name);
+    if (node == nullptr) return fallback;
+    if (!node->is_string()) fail(key(name), *node, "expected a string, got " + type_name(*node));
+    return node->as_string()->get();
+  }
+
+  template <int N>
+  [[nodiscard]] Eigen::Matrix<double, N, 1> numbers(std::string_view name) const {
+    const std::string expected = "an array of " + std::to_string(N) + " numbers";
+    const toml::node& node = require(name, expected);
+    const toml::array* array = node.as_array();
+    if (array == nullptr) fail(key(name), node, "expected " + expected + ", got " + type_name(node));
+    if (array->size() != static_cast<std::size_t>(N)) {
+      fail(key(name), node, "expected " + expected + ", got " + std::to_string(array->size()) + " elements");
+    }
+    Eigen::Matrix<double, N, 1> values;
+    for (int i = 0; i < N; ++i) values[i] = as_number((*array)[static_cast<std::size_t>(i)], key(name) + "[" + std::to_string(i) + "]");
+    return values;
+  }
+
+  [[noreturn]] static void fail(const std::string& key, const toml::node& node, const std::string& message) {
+    throw ScenarioError(key, message + where(node));
+  }
+
+ private:
+  static std::string where(const toml::node& node) {
+    const toml::source_position begin = node.source().begin;
+    if (!begin) return "";
+    return " (line " + std::to_string(begin.line) + ")";
+  }
+
+  static double as_number(const toml::node& node, const std::string& key) {
+    double value = 0.0;
+    if (const auto* integer = node.as_integer()) {
+      value = static_cast<double>(integer->get());
+    } else if (const auto* floating = node.as_floating_point()) {
+      value = floating->get();
+    } else {
+      fail(key, node, "expected a number, got " + type_name(node));
+    }
+    if (!std::isfinite(value)) fail(key, node, "expected a finite number, got " + std::to_string(value));
+    return value;
+  }
+
+  const toml::table& table_;
+  std::string path_;
+};
+
+void range(bool ok, const TableReader& t, std::string_view name, const std::string& expected, double value) {
+  if (ok) return;
+  std::ostringstream out;
+  out.precision(17);
+  out << "got " << value << ", expected " << expected;
+  throw ScenarioError(t.key(name), out.str());
+}
+
+LegModel read_leg(const TableReader& t) {
+  static constexpr std::string_view physical_only[] = {"m1", "lc1", "I1", "me", "lce", "Ie", "delta_e"};
+  static constexpr std::string_view base_only[] = {"alpha", "beta", "epsilon", "eta", "rho1", "rho2"};
+  t.allow_only({"m1", "l1", "lc1", "I1", "me", "lce", "Ie", "delta_e", "l2", "alpha", "beta", "epsilon",
+                "eta", "rho1", "rho2"});
+  std::string physical_given, base_given;
+  for (std::string_view k : physical_only) {
+    if (t.has(k)) physical_given += (physical_given.empty() ? "" : ", ") + std::string(k);
+  }
+  for (std::string_view k : base_only) {
+    if (t.has(k)) base_given += (base_given.empty() ? "" : ", ") + std::string(k);
+  }
+  if (!physical_given.empty() && !base_given.empty()) {
+    throw ScenarioError(t.path(), "gives keys of both forms: physical (" + physical_given + ") and base (" +
+                                       base_given + "); use one of `m1 l1 lc1 I1 me lce Ie delta_e l2` or "
+                                       "`alpha beta epsilon eta rho1 rho2 l1 l2`");
+  }
+  try {
+    if (!base_given.empty()) {
+      BaseLegParameters base;
+      base.alpha = t.number("alpha");
+      base.beta = t.number("beta");
+      base.epsilon = t.number("epsilon");
+      base.eta = t.number("eta");
+      base.rho1 = t.number("rho1");
+      base.rho2 = t.number("rho2");
+      base.l1 = t.number("l1");
+      base.l2 = t.number("l2");
+      return LegModel::from_base(base);
+    }
+    PhysicalLegParameters leg;
+    leg.m1 = t.number("m1");
+    leg.l1 = t.number("l1");
+    leg.lc1 = t.number("lc1");
+    leg.I1 = t.number("I1");
+    leg.me = t.number("me");
+    leg.lce = t.number("lce");
+    leg.Ie = t.number("Ie");
+    leg.delta_e = t.number("delta_e");
+    leg.l2 = t.number("l2");
+    return LegModel::from_physical(leg);
+  } catch (const LegParameterError& error) {
+    const std::string key = error.parameter().empty() ? t.path() : t.key(error.parameter());
+    throw ScenarioError(key, error.what());
+  }
+}
+
+SlidingModeParameters read_controller(const TableReader& t, bool& bounds_given) {
+  t.allow_only({"type", "lambda", "switching", "boundary_layer", "gain", "pbar", "xi", "k"});
+  (void)t.string("type", {"smc"});
+  SlidingModeParameters c;
+  c.lambda = t.numbers<2>("lambda");
+  const std::string switching = t.string("switching", {"sign", "saturation", "tanh"});
+  c.switching = switching == "sign" ? Switching::sign
+                                    : (switching == "saturation" ? Switching::saturation : Switching::tanh);
+  if (c.switching != Switching::sign || t.has("boundary_layer")) c.boundary_layer = t.number("boundary_layer");
+  const std::string gain = t.string("gain", {"regressor", "constant"});
+  c.gain = gain == "regressor" ? GainType::regressor : GainType::constant;
+  if (c.gain == GainType::constant) c.k = t.numbers<2>("k");
+  bounds_given = c.gain == GainType::regressor || t.has("pbar") || t.has("xi");
+  if (bounds_given) {
+    c.pbar = t.numbers<4>("pbar");
+    c.xi = t.number("xi");
+  }
+  return c;
+}
+
+LegSetup read_leg_setup(const TableReader& t) {
+  t.allow_only({"leg", "controller", "initial"});
+  LegModel leg = read_leg(t.table("leg"));
+  bool bounds_given = false;
+  SlidingModeParameters controller = read_controller(t.table("controller"), bounds_given);
+  const TableReader initial = t.table("initial");
+  initial.allow_only({"q", "dq"});
+  LegSetup setup{leg, controller, bounds_given, initial.numbers<2>("q"), initial.numbers<2>("dq")};
+  return setup;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view text, std::string_view source) {
+  toml::table document;
+  try {
+    document = toml::parse(text, source);
+  } catch (const toml::parse_error& error) {
+    const toml::source_position begin = error.source().begin;
+    throw ScenarioError("", std::string(source) + ":" + std::to_string(begin.line) + ":" +
+                                std::to_string(begin.column) + ": not valid TOML: " +
+                                std::string(error.description()));
+  }
+  const TableReader root(document, "");
+  root.allow_only({"name", "simulation", "trajectory", "sync", "master", "slave", "metrics"});
+
+  const TableReader sim_table = root.table("simulation");
+  sim_table.allow_only({"duration", "integrator", "rtol", "atol", "max_step", "step", "output_dt"});
+  SimulationSettings sim;
+  sim.duration = sim_table.number("duration");
+  sim.integrator = sim_table.string("integrator", {"dopri5", "rk4"}) == "dopri5" ? IntegratorKind::dopri5
+                                                                                  : IntegratorKind::rk4;
+  sim.rtol = sim_table.optional_number("rtol");
+  sim.atol = sim_table.optional_number("atol");
+  sim.max_step = sim_table.optional_number("max_step");
+  sim.step = sim_table.optional_number("step");
+  sim.output_dt = sim_table.number("output_dt");
+
+  const TableReader path_table = root.table("trajectory");
+  path_table.allow_only({"type", "center", "radius", "omega", "phase", "knee"});
+  (void)path_table.string("type", {"circle"});
+  CirclePath path;
+  path.center = path_table.numbers<2>("center");
+  path.radius = path_table.number("radius");
+  path.omega = path_table.number("omega");
+  path.phase = path_table.number("phase");
+  const double knee = path_table.number("knee");
+  range(knee == 1.0 || knee == -1.0, path_table, "knee", "1 or -1", knee);
+  path.knee = static_cast<int>(knee);
+
+  const TableReader sync_table = root.table("sync");
+  sync_table.allow_only({"mode", "period"});
+  SyncSettings sync;
+  sync.mode = sync_table.string("mode", {"phase", "anti-phase"}) == "phase" ? SyncMode::phase
+                                                                            : SyncMode::anti_phase;
+  sync.period = sync_table.optional_number("period");
+
+  LegSetup master = read_leg_setup(root.table("master"));
+  LegSetup slave = read_leg_setup(root.table("slave"));
+
+  const TableReader metrics = root.table("metrics", false);
+  metrics.allow_only({"sync_tolerance"});
+
+  Scenario scenario{root.optional_string("name", "scenario"), sim, path, sync, master, slave,
+                    metrics.optional_number("sync_tolerance").value_or(0.01)};
+  (void)validate(scenario);
+  return scenario;
+}
+
+Scenario read_scenario_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("", "cannot read the scenario file " + path.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError("", "cannot read the scenario file " + path.string());
+  return parse_scenario(text.str(), path.string());
+}
+
+}  // namespace legsync

@@ -1,0 +1,808 @@
+#include "legsync/plot/figures.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
+#include "legsync/io/atomic_file.hpp"
+#include "legsync/metrics/sync_metrics.hpp"
+#include "legsync/model/kinematics.hpp"
+
+extern char** environ;  // NOLINT: POSIX, handed to the spawned gnuplot unchanged
+
+namespace legsync {
+namespace {
+
+// A 1600 px wide panel shows no more than that many distinct x positions; 20000 points per
+// curve keeps the chattering visible while a long or finely sampled run stays small.
+constexpr std::size_t kMaxPointsPerCurve = 20000;
+// The paper's zooms (figures 4 and 5): q1 over the first 0.6 s, q2 and the torques over 2 s.
+constexpr double kJointOneZoom = 0.6;
+constexpr double kJointTwoZoom = 2.0;
+constexpr double kTorqueZoom = 2.0;
+constexpr int kIntermediatePostures = 6;
+// Panel (d) of figure 5 shows the errors within this many tolerances of zero.
+constexpr double kToleranceZoomFactor = 2.5;
+// gnuplot's messages rarely exceed this; a runaway log must not flood the exception.
+constexpr std::size_t kMaxLogCharacters = 4000;
+
+constexpr const char* kGnuplotMissingHint =
+    "install gnuplot-nox (apt-get install gnuplot-nox) or run with --no-figures";
+
+// One colour per leg (master blue, slave red), a lighter shade for joint 2; the desired path
+// and references are black or green and dashed.
+constexpr const char* kMasterColour = "#1f5fbf";
+constexpr const char* kMasterLightColour = "#5ab4ef";
+constexpr const char* kMasterPastelColour = "#b5d3f2";
+constexpr const char* kSlaveColour = "#d0202a";
+constexpr const char* kSlaveLightColour = "#f28e2b";
+constexpr const char* kSlavePastelColour = "#f5b8b0";
+constexpr const char* kDesiredColour = "#000000";
+constexpr const char* kReferenceColour = "#2ca02c";
+constexpr const char* kIdleColour = "#9a9a9a";
+
+/// Shortest round-trip text of a number (locale-independent); "?" (gnuplot's missing-data
+/// marker, set in every script) for a non-finite one so no NaN reaches a data file.
+std::string number(double value) {
+  if (!std::isfinite(value)) return "?";
+  std::array<char, 32> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  if (error != std::errc()) return "?";
+  return std::string(buffer.data(), end);
+}
+
+/// A number for a label, rounded to `digits` significant digits.
+std::string rounded(double value, int digits = 3) {
+  if (!std::isfinite(value)) return "?";
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), "%.*g", digits, value);
+  return buffer.data();
+}
+
+/// A gnuplot single-quoted string literal: quotes doubled (gnuplot's escape), control
+/// characters (a newline would end the command) replaced by spaces.
+std::string gnuplot_string(std::string_view text) {
+  std::string literal = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      literal += "''";
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      literal += ' ';
+    } else {
+      literal += c;
+    }
+  }
+  literal += '\'';
+  return literal;
+}
+
+std::string gnuplot_path(const std::filesystem::path& path) { return gnuplot_string(path.string()); }
+
+/// A private directory for the data and scripts, removed with everything in it on scope exit
+/// (so also when drawing throws).
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory() {
+    std::error_code error;
+    const std::filesystem::path base = std::filesystem::temp_directory_path(error);
+    if (error) throw FigureError("cannot find a temporary directory: " + error.message());
+    std::string pattern = (base / "legsync-figures-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) {
+      throw FigureError("cannot create a temporary directory in " + base.string() + ": " +
+                        std::strerror(errno));
+    }
+    path_ = pattern;
+  }
+  ~TemporaryDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TemporaryDirectory(const TemporaryDirectory&) = delete;
+  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
+
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// PNGs drawn to temporary names in the output directory: renamed to their final names by
+/// commit_all(), removed on scope exit otherwise (so a failed run leaves no figure behind).
+class PendingFigures {
+ public:
+  PendingFigures() = default;
+  PendingFigures(const PendingFigures&) = delete;
+  PendingFigures& operator=(const PendingFigures&) = delete;
+  ~PendingFigures() {
+    for (const auto& [temporary, final_path] : figures_) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+    }
+  }
+
+  /// The temporary name to draw `final_path` to.
+  std::filesystem::path add(const std::filesystem::path& final_path) {
+    figures_.emplace_back(temporary_path_for(final_path), final_path);
+    return figures_.back().first;
+  }
+
+  std::vector<std::filesystem::path> commit_all() {
+    std::vector<std::filesystem::path> written;
+    for (const auto& [temporary, final_path] : figures_) {
+      try {
+        commit_file(temporary, final_path);
+      } catch (const OutputError& error) {
+        throw FigureError(error.what());
+      }
+      written.push_back(final_path);
+    }
+    figures_.clear();
+    return written;
+  }
+
+ private:
+  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> figures_;
+};
+
+void write_text_file(const std::filesystem::path& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.close();
+  if (!out) throw FigureError("cannot write the temporary file " + path.string());
+}
+
+std::string read_log(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  if (text.size() > kMaxLogCharacters) text = "..." + text.substr(text.size() - kMaxLogCharacters);
+  return text;
+}
+
+/// Whitespace-separated columns, one line per row; blocks separated by blank lines.
+class DataText {
+ public:
+  void row(std::initializer_list<double> values) {
+    bool first = true;
+    for (const double value : values) {
+      if (!first) text_ += ' ';
+      text_ += number(value);
+      first = false;
+    }
+    text_ += '\n';
+  }
+  /// Numbers and a text column (gnuplot's `with labels`).
+  void labelled_row(std::initializer_list<double> values, std::string_view label) {
+    for (const double value : values) text_ += number(value) + ' ';
+    text_ += '"';
+    for (const char c : label) text_ += c == '"' ? '\'' : c;
+    text_ += "\"\n";
+  }
+  /// One blank line: a break in a line plot.
+  void break_line() { text_ += '\n'; }
+  /// Two blank lines: the start of the next data set (gnuplot's `index`).
+  void next_index() { text_ += "\n\n"; }
+  [[nodiscard]] const std::string& text() const noexcept { return text_; }
+
+ private:
+  std::string text_;
+};
+
+/// The rows with t <= t_end, at most about max_points of them evenly strided, the last one
+/// always kept so a curve ends where the data end.
+std::vector<std::size_t> plotted_rows(const std::vector<OutputRow>& rows, double t_end,
+                                      std::size_t max_points = kMaxPointsPerCurve) {
+  const auto end = std::upper_bound(rows.begin(), rows.end(), t_end,
+                                    [](double t, const OutputRow& row) { return t < row.t; });
+  const auto count = static_cast<std::size_t>(end - rows.begin());
+  std::vector<std::size_t> indices;
+  if (count == 0) return indices;
+  const std::size_t stride = (count + max_points - 1) / max_points;
+  for (std::size_t i = 0; i < count; i += stride) indices.push_back(i);
+  if (indices.back() != count - 1) indices.push_back(count - 1);
+  return indices;
+}
+
+/// Hip, knee and foot of posture q.
+std::array<Vector2, 3> leg_points(const LegModel& leg, const Vector2& q) {
+  const Vector2 knee(leg.l1() * std::cos(q[0]), leg.l1() * std::sin(q[0]));
+  return {Vector2::Zero(), knee, forward_kinematics(leg, q)};
+}
+
+/// The text size, pt: 14 at the default 1600x1000 px, in proportion otherwise.
+int font_size(const FigureOptions& options) {
+  const double scale = std::min(options.width / 1600.0, options.height / 1000.0);
+  return std::max(8, static_cast<int>(std::lround(14.0 * scale)));
+}
+
+/// The common part of every script: terminal, output, fonts, missing-data marker.
+std::ostringstream script_header(const FigureOptions& options, const std::filesystem::path& png) {
+  std::ostringstream script;
+  script.imbue(std::locale::classic());  // no digit grouping in sizes
+  script << "set encoding utf8\n"
+         << "set terminal pngcairo enhanced size " << options.width << "," << options.height
+         << " font 'sans," << font_size(options) << "' linewidth 1\n"
+         << "set output " << gnuplot_path(png) << "\n"
+         << "set datafile missing '?'\n"
+         << "set grid lc rgb '#d8d8d8'\n"
+         << "set border lw 1.2\n"
+         // Keys just above the graphs, under their titles: inside they would hide curves that
+         // fill the whole panel.
+         << "set key at graph 0.5, graph 1.02 center bottom horizontal Left reverse box"
+         << " samplen 2.5 height 0.5\n"
+         << "set title offset 0,1.7\n";
+  return script;
+}
+
+/// `set multiplot` with a page title naming the scenario (noenhanced: the name is the user's)
+/// and fixed margins (screen fractions), so every graph has the same size and the room above
+/// (and for figure 3 below) it that its title and key need.
+std::string multiplot(int panel_rows, int panel_columns, std::string_view figure,
+                      const Scenario& scenario, const FigureOptions& options, double top = 0.86,
+                      double vertical_gap = 0.17) {
+  constexpr double kBottom = 0.07;
+  return "set multiplot layout " + std::to_string(panel_rows) + "," +
+         std::to_string(panel_columns) + " title " +
+         gnuplot_string(std::string(figure) + " — scenario \"" + scenario.name + "\"") +
+         " font '," + std::to_string(font_size(options) + 4) + "' noenhanced margins 0.07,0.98," +
+         number(kBottom) + "," + number(top) + " spacing 0.08," + number(vertical_gap) + "\n";
+}
+
+// ---------------------------------------------------------------------------------------
+// Figure 3: both legs with the path and postures.
+
+struct LegPanel {
+  std::string title;
+  std::string leg_symbol;  // "m" or "s": subscripts in the key
+  const LegModel* leg;
+  const char* colour;
+  const char* pastel;
+  Vector2 idle_q;
+  Vector2 start_q;
+  std::string start_label;
+  std::filesystem::path data;
+};
+
+/// The rows of the intermediate postures, evenly spread between the first and the last.
+std::array<std::size_t, kIntermediatePostures> intermediate_rows(const std::vector<OutputRow>& rows) {
+  std::array<std::size_t, kIntermediatePostures> indices{};
+  const std::size_t last = rows.size() - 1;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    indices[k] = last * (k + 1) / (indices.size() + 1);
+  }
+  return indices;
+}
+
+/// Writes the panel's data sets: 0 the desired path, 1 the foot trace, 2 the idle posture,
+/// 3 the start posture, 4 the intermediate postures, 5 the final posture, 6 the times of the
+/// intermediate postures (x, y, text) beside their feet. Extends the bounding box
+/// [box_min, box_max] with every point.
+void write_leg_data(const LegPanel& panel, const std::vector<OutputRow>& rows, bool is_master,
+                    const Vector2& path_center, Vector2& box_min, Vector2& box_max) {
+  DataText data;
+  const auto include = [&](const Vector2& p) {
+    if (!p.allFinite()) return;
+    box_min = box_min.cwiseMin(p);
+    box_max = box_max.cwiseMax(p);
+  };
+  const std::vector<std::size_t> indices = plotted_rows(rows, rows.back().t);
+  for (const std::size_t i : indices) {
+    data.row({rows[i].foot_d[0], rows[i].foot_d[1]});
+    include(rows[i].foot_d);
+  }
+  data.next_index();
+  for (const std::size_t i : indices) {
+    const Vector2& foot = is_master ? rows[i].foot_m : rows[i].foot_s;
+    data.row({foot[0], foot[1]});
+    include(foot);
+  }
+  const auto joints = [&](std::size_t i) { return is_master ? rows[i].qm : rows[i].qs; };
+  const auto posture = [&](const Vector2& q) {
+    for (const Vector2& p : leg_points(*panel.leg, q)) {
+      data.row({p[0], p[1]});
+      include(p);
+    }
+  };
+  data.next_index();
+  posture(panel.idle_q);
+  data.next_index();
+  posture(panel.start_q);
+  data.next_index();
+  for (const std::size_t i : intermediate_rows(rows)) {
+    posture(joints(i));
+    data.break_line();
+  }
+  data.next_index();
+  posture(joints(rows.size() - 1));
+  data.next_index();
+  // Each time label sits just outside the path, away from the legs inside it.
+  const double label_distance = 0.035 * std::max(panel.leg->l1() + panel.leg->l2(), 1e-3);
+  std::vector<Vector2> labelled_feet;
+  for (const std::size_t i : intermediate_rows(rows)) {
+    const Vector2 foot = forward_kinematics(*panel.leg, joints(i));
+    // A leg at rest (the slave before an anti-phase delay) keeps the first time only.
+    if (std::any_of(labelled_feet.begin(), labelled_feet.end(), [&](const Vector2& other) {
+          return (other - foot).norm() < label_distance;
+        })) {
+      continue;
+    }
+    labelled_feet.push_back(foot);
+    const Vector2 outward = foot - path_center;
+    const double norm = outward.norm();
+    const Vector2 at = norm > 0.0 ? Vector2(foot + label_distance * outward / norm) : foot;
+    data.labelled_row({at[0], at[1]}, rounded(rows[i].t, 2) + " s");
+    include(at);
+  }
+  write_text_file(panel.data, data.text());
+}
+
+std::string figure3_script(const Scenario& scenario, const SimulationResult& result,
+                           const FigureOptions& options, const std::filesystem::path& png,
+                           const std::filesystem::path& work) {
+  const std::vector<OutputRow>& rows = result.rows;
+  std::array<LegPanel, 2> panels = {
+      LegPanel{"Master leg (natural)", "m", &scenario.master.leg, kMasterColour,
+               kMasterPastelColour, scenario.master.initial_q, rows.front().qd,
+               "path start q_d(0)", work / "figure3_master.dat"},
+      LegPanel{"Slave leg (prosthesis)", "s", &scenario.slave.leg, kSlaveColour,
+               kSlavePastelColour, scenario.slave.initial_q, rows.front().qrs,
+               "reference start q_{rs}(0)", work / "figure3_slave.dat"}};
+  Vector2 box_min = Vector2::Zero();  // the hip is always shown
+  Vector2 box_max = Vector2::Zero();
+  write_leg_data(panels[0], rows, true, scenario.trajectory.center, box_min, box_max);
+  write_leg_data(panels[1], rows, false, scenario.trajectory.center, box_min, box_max);
+  const Vector2 margin = 0.06 * (box_max - box_min).cwiseMax(Vector2(0.1, 0.1));
+  box_min -= margin;
+  box_max += margin;
+
+  // Both graphs placed explicitly (screen fractions) with the same ranges and a height in
+  // proportion to the width in pixels: one metre is as long along x as along y, and the
+  // same in both panels.
+  constexpr double kTop = 0.87;          // below the page title and the panel titles
+  constexpr double kLowestBottom = 0.2;  // above the x label and the key
+  constexpr double kGap = 0.08;
+  const Vector2 extent = box_max - box_min;
+  const double aspect = extent[1] / extent[0];
+  const double pixel_ratio = static_cast<double>(options.width) / options.height;
+  double panel_width = (0.98 - 0.07 - kGap) / 2.0;
+  double graph_height = panel_width * pixel_ratio * aspect;
+  if (graph_height > kTop - kLowestBottom) {
+    graph_height = kTop - kLowestBottom;
+    panel_width = graph_height / (pixel_ratio * aspect);
+  }
+  const double top = kTop;
+  const double bottom = top - graph_height;
+  const double first_left = 0.525 - panel_width - 0.5 * kGap;
+
+  std::ostringstream script = script_header(options, png);
+  script << "set multiplot title "
+         << gnuplot_string("Figure 3: legs and desired foot path — scenario \"" + scenario.name +
+                           "\"")
+         << " font '," << font_size(options) + 4 << "' noenhanced\n"
+         << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+         << "set xrange [" << number(box_min[0]) << ":" << number(box_max[0]) << "]\n"
+         << "set yrange [" << number(box_min[1]) << ":" << number(box_max[1]) << "]\n"
+         << "set tmargin at screen " << number(top) << "\n"
+         << "set bmargin at screen " << number(bottom) << "\n"
+         << "set title offset 0,0\n"
+         << "set label 1 'hip' at first 0, first 0 offset 1.2,0.6 front\n";
+  double left = first_left;
+  for (const LegPanel& panel : panels) {
+    const std::string d = gnuplot_path(panel.data);
+    const std::string sym = panel.leg_symbol;
+    script << "set lmargin at screen " << number(left) << "\n"
+           << "set rmargin at screen " << number(left + panel_width) << "\n"
+           << "set key at screen " << number(left + 0.5 * panel_width) << ", screen "
+           << number(bottom - 0.075) << " center top vertical maxrows 3 samplen 2 width -7\n";
+    left += panel_width + kGap;
+    script << "set title "
+           << gnuplot_string(panel.title + ": l_1 = " + rounded(panel.leg->l1()) +
+                             " m, l_2 = " + rounded(panel.leg->l2()) + " m")
+           << "\n"
+           << "plot " << d << " index 0 with lines dt 2 lw 2 lc rgb '" << kDesiredColour
+           << "' title 'desired foot path x_d (master''s)', \\\n"
+           << "  " << d << " index 1 with lines lw 1.5 lc rgb '" << panel.colour
+           << "' title 'foot trace x_" << sym << "', \\\n"
+           << "  " << d << " index 2 with linespoints lw 4 pt 7 ps 1.4 lc rgb '" << kIdleColour
+           << "' title 'idle posture q_" << sym << "(0)', \\\n"
+           << "  " << d << " index 3 with linespoints dt 3 lw 3 pt 6 ps 1.6 lc rgb '#303030'"
+           << " title " << gnuplot_string(panel.start_label) << ", \\\n"
+           << "  " << d << " index 4 with linespoints lw 2.5 pt 7 ps 1 lc rgb '" << panel.pastel
+           << "' title 'postures at the times marked', \\\n"
+           << "  " << d << " index 5 with linespoints lw 5 pt 7 ps 1.6 lc rgb '#000000'"
+           << " title 'final posture (t = " << rounded(rows.back().t) << " s)', \\\n"
+           << "  " << d << " index 6 using 1:2:3 with labels center font '," << font_size(options) - 3
+           << "' tc rgb '#505050' notitle, \\\n"
+           << "  '+' using (0):(0) every ::0::0 with points pt 5 ps 2.2 lc rgb '#000000'"
+           << " notitle\n";
+  }
+  script << "unset multiplot\n";
+  return script.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// Figure 4: joint positions against time.
+
+std::string figure4_script(const Scenario& scenario, const SimulationResult& result,
+                           const FigureOptions& options, const std::filesystem::path& png,
+                           const std::filesystem::path& work) {
+  const std::vector<OutputRow>& rows = result.rows;
+  const double t_end = rows.back().t;
+  const double zoom_end = std::min(std::max(kJointOneZoom, kJointTwoZoom), t_end);
+  const std::filesystem::path whole = work / "figure4_whole.dat";
+  const std::filesystem::path zoom = work / "figure4_zoom.dat";
+  // Columns: 1 t, 2-3 qd, 4-5 qm, 6-7 qs, 8-9 qrs.
+  for (const auto& [path, end] : {std::pair{whole, t_end}, std::pair{zoom, zoom_end}}) {
+    DataText data;
+    for (const std::size_t i : plotted_rows(rows, end)) {
+      const OutputRow& r = rows[i];
+      data.row({r.t, r.qd[0], r.qd[1], r.qm[0], r.qm[1], r.qs[0], r.qs[1], r.qrs[0], r.qrs[1]});
+    }
+    write_text_file(path, data.text());
+  }
+  // In phase the slave's reference is q_m itself: a fourth curve would only hide it.
+  const bool show_reference = scenario.sync.mode == SyncMode::anti_phase;
+
+  std::ostringstream script = script_header(options, png);
+  script << multiplot(2, 2, "Figure 4: joint positions", scenario, options,
+                      show_reference ? 0.84 : 0.86, show_reference ? 0.2 : 0.17)
+         << "set xlabel 't [s]'\n";
+  // Four key entries take two rows above the graph: lift the title above both.
+  if (show_reference) script << "set title offset 0,2.9\n";
+  struct Panel {
+    std::string title;
+    int joint;  // 0 or 1
+    double end;
+    const std::filesystem::path* data;
+  };
+  const std::array<Panel, 4> panels = {
+      Panel{"(a) q_1, whole run", 0, t_end, &whole},
+      Panel{"(b) q_2, whole run", 1, t_end, &whole},
+      Panel{"(c) q_1, zoom on t ≤ " + rounded(std::min(kJointOneZoom, t_end)) + " s", 0,
+            std::min(kJointOneZoom, t_end), &zoom},
+      Panel{"(d) q_2, zoom on t ≤ " + rounded(std::min(kJointTwoZoom, t_end)) + " s", 1,
+            std::min(kJointTwoZoom, t_end), &zoom}};
+  for (const Panel& panel : panels) {
+    const std::string d = gnuplot_path(*panel.data);
+    const std::string j = std::to_string(panel.joint + 1);
+    const int column = 2 + panel.joint;  // qd of this joint; qm, qs, qrs every 2 further
+    script << "set title " << gnuplot_string(panel.title) << "\n"
+           << "set ylabel 'q_" << j << " [rad]'\n"
+           << "set xrange [0:" << number(panel.end) << "]\n"
+           << "plot " << d << " using 1:" << column + 4 << " with lines lw 4 lc rgb '"
+           << kSlaveColour << "' title 'slave q_{s" << j << "}', \\\n"
+           << "  " << d << " using 1:" << column + 2 << " with lines lw 2 lc rgb '"
+           << kMasterColour << "' title 'master q_{m" << j << "}', \\\n";
+    if (show_reference) {
+      script << "  " << d << " using 1:" << column + 6 << " with lines dt 4 lw 2 lc rgb '"
+             << kReferenceColour << "' title 'reference q_{rs" << j << "}', \\\n";
+    }
+    script << "  " << d << " using 1:" << column << " with lines dt 2 lw 2 lc rgb '"
+           << kDesiredColour << "' title 'desired q_{d" << j << "}'\n";
+  }
+  script << "unset multiplot\n";
+  return script.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// Figure 5: torques and synchronization errors.
+
+/// The y range of a torque panel. The saturated first milliseconds reach k_n (over 1000 N m
+/// for the paper's slave) and would flatten the rest of the run to a line, so the range
+/// covers the bulk of the values and a note lists the peaks left off scale.
+struct TorqueRange {
+  bool clipped = false;
+  double low = 0.0;
+  double high = 0.0;
+  std::string note;
+};
+
+TorqueRange torque_range(const std::vector<OutputRow>& rows, double end) {
+  // The quantile leaves off at most this fraction of the samples at each end.
+  constexpr double kOffScaleFraction = 0.005;
+  constexpr double kMargin = 0.15;
+  std::vector<double> values;
+  for (const OutputRow& r : rows) {
+    if (r.t > end) break;
+    for (const double v : {r.tau_m[0], r.tau_m[1], r.tau_s[0], r.tau_s[1]}) {
+      if (std::isfinite(v)) values.push_back(v);
+    }
+  }
+  TorqueRange range;
+  if (values.size() < 8) return range;
+  const auto quantile = [&](double fraction) {
+    const auto k = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+    return values[k];
+  };
+  const double bulk_low = quantile(kOffScaleFraction);
+  const double bulk_high = quantile(1.0 - kOffScaleFraction);
+  const double span = std::max(bulk_high - bulk_low, 1e-9);
+  range.low = bulk_low - kMargin * span;
+  range.high = bulk_high + kMargin * span;
+
+  struct Curve {
+    const char* name;
+    bool slave;
+    int joint;
+  };
+  constexpr std::array<Curve, 4> curves = {Curve{"τ_{s1}", true, 0}, Curve{"τ_{s2}", true, 1},
+                                           Curve{"τ_{m1}", false, 0}, Curve{"τ_{m2}", false, 1}};
+  std::string peaks;
+  for (const Curve& curve : curves) {
+    double low = std::numeric_limits<double>::infinity();
+    double high = -low;
+    for (const OutputRow& r : rows) {
+      if (r.t > end) break;
+      const double v = curve.slave ? r.tau_s[curve.joint] : r.tau_m[curve.joint];
+      if (std::isfinite(v)) {
+        low = std::min(low, v);
+        high = std::max(high, v);
+      }
+    }
+    if (low < range.low || high > range.high) {
+      peaks += std::string(peaks.empty() ? "" : ", ") + curve.name + " " + rounded(low, 4) +
+               " … " + rounded(high, 4);
+    }
+  }
+  range.clipped = !peaks.empty();
+  range.note = "off scale: " + peaks + " N m";
+  return range;
+}
+
+std::string sync_time_text(const std::optional<double>& time) {
+  if (!time) return "never synchronized";
+  if (*time <= 0.0) return "within tolerance from t = 0";
+  return "synchronized at " + rounded(*time) + " s";
+}
+
+std::string figure5_script(const Scenario& scenario, const SimulationResult& result,
+                           const FigureOptions& options, const std::filesystem::path& png,
+                           const std::filesystem::path& work) {
+  const std::vector<OutputRow>& rows = result.rows;
+  const double t_end = rows.back().t;
+  const double zoom_end = std::min(kTorqueZoom, t_end);
+  const std::filesystem::path whole = work / "figure5_whole.dat";
+  const std::filesystem::path zoom = work / "figure5_zoom.dat";
+  // Columns: 1 t, 2-3 tau_m, 4-5 tau_s, 6-7 es.
+  for (const auto& [path, end] : {std::pair{whole, t_end}, std::pair{zoom, zoom_end}}) {
+    DataText data;
+    for (const std::size_t i : plotted_rows(rows, end)) {
+      const OutputRow& r = rows[i];
+      data.row({r.t, r.tau_m[0], r.tau_m[1], r.tau_s[0], r.tau_s[1], r.es[0], r.es[1]});
+    }
+    write_text_file(path, data.text());
+  }
+  const RunMetrics metrics = compute_metrics(rows, scenario.sync_tolerance);
+  const Vector2 tolerance = metrics.sync_tolerance;
+  const std::string percent = rounded(100.0 * scenario.sync_tolerance) + " %";
+
+  std::ostringstream script = script_header(options, png);
+  script << multiplot(2, 2, "Figure 5: torques and synchronization errors", scenario, options)
+         << "set xlabel 't [s]'\n"
+         << "set style textbox opaque noborder\n";
+
+  const auto torque_panel = [&](const std::string& title, double end,
+                                const std::filesystem::path& data) {
+    const TorqueRange range = torque_range(rows, end);
+    script << "set title " << gnuplot_string(title) << "\n"
+           << "set xrange [0:" << number(end) << "]\n";
+    if (range.clipped) {
+      script << "set yrange [" << number(range.low) << ":" << number(range.high) << "]\n"
+             << "set label 10 " << gnuplot_string(range.note)
+             << " at graph 0.015, graph 0.04 left front boxed font '," << font_size(options) - 2
+             << "'\n";
+    } else {
+      script << "set autoscale y\nunset label 10\n";
+    }
+    const std::string d = gnuplot_path(data);
+    script << "plot " << d << " using 1:4 with lines lw 1.5 lc rgb '" << kSlaveColour
+           << "' title 'τ_{s1}', \\\n"
+           << "  " << d << " using 1:5 with lines lw 1.5 lc rgb '" << kSlaveLightColour
+           << "' title 'τ_{s2}', \\\n"
+           << "  " << d << " using 1:2 with lines lw 1.5 lc rgb '" << kMasterColour
+           << "' title 'τ_{m1}', \\\n"
+           << "  " << d << " using 1:3 with lines lw 1.5 lc rgb '" << kMasterLightColour
+           << "' title 'τ_{m2}'\n";
+  };
+  script << "set ylabel 'τ [N m]'\n";
+  torque_panel("(a) joint torques, whole run", t_end, whole);
+  torque_panel("(b) joint torques, zoom on t ≤ " + rounded(zoom_end) + " s (chattering)", zoom_end,
+               zoom);
+  script << "unset label 10\nset autoscale y\n";
+
+  // Sync instants as vertical markers (none at t = 0: that is the axis itself).
+  const std::array<const char*, 2> joint_colours = {kSlaveColour, kSlaveLightColour};
+  int arrow = 1;
+  for (int joint = 0; joint < 2; ++joint) {
+    const std::optional<double>& time = metrics.sync_time[joint];
+    if (time && *time > 0.0) {
+      script << "set arrow " << arrow++ << " from first " << number(*time)
+             << ", graph 0 to first " << number(*time) << ", graph 1 nohead dt 3 lw 2 lc rgb '"
+             << joint_colours[joint] << "' back\n";
+    }
+  }
+  const auto error_plot = [&]() {
+    const std::string d = gnuplot_path(whole);
+    script << "plot " << d << " using 1:6 with lines lw 2 lc rgb '" << kSlaveColour
+           << "' title " << gnuplot_string("e_{s1} (" + sync_time_text(metrics.sync_time[0]) + ")")
+           << ", \\\n"
+           << "  " << d << " using 1:7 with lines lw 2 lc rgb '" << kSlaveLightColour
+           << "' title " << gnuplot_string("e_{s2} (" + sync_time_text(metrics.sync_time[1]) + ")")
+           << ", \\\n";
+    for (int joint = 0; joint < 2; ++joint) {
+      const std::string value = number(tolerance[joint]);
+      script << "  " << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint]
+             << "' title "
+             << gnuplot_string("±" + percent + " band, joint " + std::to_string(joint + 1) + " (±" +
+                       rounded(tolerance[joint]) + " rad)")
+             << ", \\\n"
+             << "  -" << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint]
+             << "' notitle" << (joint == 0 ? ", \\\n" : "\n");
+    }
+  };
+  // One key for (c) and (d), inside (c) on the side away from the initial error, where the
+  // settled errors leave room.
+  double lowest_error = 0.0;
+  double highest_error = 0.0;
+  for (const OutputRow& r : rows) {
+    lowest_error = std::min({lowest_error, r.es[0], r.es[1]});
+    highest_error = std::max({highest_error, r.es[0], r.es[1]});
+  }
+  script << "set key inside right " << (-lowest_error > highest_error ? "bottom" : "top")
+         << " vertical Left reverse opaque box samplen 2.5\n"
+         << "set title offset 0,0\n"
+         << "set ylabel 'e_s [rad]'\n"
+         << "set title '(c) synchronization errors e_s = q_{rs} - q_s, whole run'\n"
+         << "set xrange [0:" << number(t_end) << "]\n"
+         << "set samples 2\n";  // the tolerance lines are constants
+  error_plot();
+  const double band = kToleranceZoomFactor * std::max(tolerance[0], tolerance[1]);
+  script << "set title "
+         << gnuplot_string("(d) e_{s1}, e_{s2} as in (c), zoom on the ±" + percent + " band") << "\n"
+         << "unset key\n";
+  if (std::isfinite(band) && band > 0.0) {
+    script << "set yrange [" << number(-band) << ":" << number(band) << "]\n";
+  }
+  error_plot();
+  script << "unset multiplot\n";
+  return script.str();
+}
+
+// ---------------------------------------------------------------------------------------
+// Running gnuplot.
+
+struct ProcessOutcome {
+  int spawn_error = 0;  // errno of posix_spawnp, 0 when gnuplot started
+  int wait_status = 0;
+};
+
+/// Runs `program` with `arguments`, stdin from /dev/null, stdout and stderr to `log` (or
+/// /dev/null), and waits for it. No shell: paths need no quoting.
+ProcessOutcome run_program(const std::string& program, const std::vector<std::string>& arguments,
+                           const std::filesystem::path& log) {
+  ProcessOutcome outcome;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  const std::string log_name = log.empty() ? std::string("/dev/null") : log.string();
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_name.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<std::string> argument_storage = {program};
+  argument_storage.insert(argument_storage.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& argument : argument_storage) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  outcome.spawn_error = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (outcome.spawn_error != 0) return outcome;
+  while (::waitpid(pid, &outcome.wait_status, 0) < 0) {
+    if (errno != EINTR) {
+      outcome.spawn_error = errno;
+      return outcome;
+    }
+  }
+  return outcome;
+}
+
+void draw(const FigureOptions& options, const std::string& script, const std::string& figure_name,
+          const std::filesystem::path& png, const std::filesystem::path& work) {
+  const std::filesystem::path script_path = work / (png.stem().string() + ".gp");
+  const std::filesystem::path log_path = work / (png.stem().string() + ".log");
+  write_text_file(script_path, script);
+  const ProcessOutcome outcome = run_program(options.gnuplot, {script_path.string()}, log_path);
+  if (outcome.spawn_error == ENOENT) {
+    throw FigureError("gnuplot not found (\"" + options.gnuplot + "\"): " + kGnuplotMissingHint);
+  }
+  if (outcome.spawn_error != 0) {
+    throw FigureError("cannot run gnuplot (\"" + options.gnuplot +
+                      "\"): " + std::strerror(outcome.spawn_error) + "; " + kGnuplotMissingHint);
+  }
+  const int status = outcome.wait_status;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFEXITED(status)
+                                ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                : "signal " + std::to_string(WTERMSIG(status));
+    std::string message = "gnuplot failed drawing " + figure_name + " (" + how + ")";
+    const std::string log = read_log(log_path);
+    if (!log.empty()) message += ":\n" + log;
+    if (log.find("terminal") != std::string::npos) {
+      message += "\n(gnuplot needs the pngcairo terminal: install gnuplot-nox)";
+    }
+    throw FigureError(message);
+  }
+  std::error_code error;
+  const auto size = std::filesystem::file_size(png, error);
+  if (error || size == 0) {
+    throw FigureError("gnuplot reported success but wrote no " + figure_name + " (" +
+                      png.string() + ")");
+  }
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> write_figures(const Scenario& scenario,
+                                                 const SimulationResult& result,
+                                                 const std::filesystem::path& directory,
+                                                 const FigureOptions& options) {
+  if (result.rows.size() < 2) {
+    throw FigureError("cannot draw figures of a run with fewer than two output rows");
+  }
+  if (options.width < 100 || options.height < 100 || options.width > 20000 ||
+      options.height > 20000) {
+    throw FigureError("figure size " + std::to_string(options.width) + "x" +
+                      std::to_string(options.height) + " px: expected 100 to 20000 px each way");
+  }
+  if (options.gnuplot.empty()) throw FigureError("no gnuplot program given: " + std::string(kGnuplotMissingHint));
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) {
+    throw FigureError("cannot create the figure directory " + directory.string() + ": " +
+                      error.message());
+  }
+
+  const TemporaryDirectory work;
+  PendingFigures pending;
+  using ScriptMaker = std::string (*)(const Scenario&, const SimulationResult&,
+                                      const FigureOptions&, const std::filesystem::path&,
+                                      const std::filesystem::path&);
+  const std::array<std::pair<const char*, ScriptMaker>, 3> figures = {
+      std::pair{"figure3_legs.png", &figure3_script},
+      std::pair{"figure4_joints.png", &figure4_script},
+      std::pair{"figure5_torques.png", &figure5_script}};
+  for (const auto& [name, make_script] : figures) {
+    const std::filesystem::path png = pending.add(directory / name);
+    draw(options, make_script(scenario, result, options, png, work.path()), name, png,
+         work.path());
+  }
+  return pending.commit_all();
+}
+
+bool gnuplot_available(const std::string& gnuplot) {
+  if (gnuplot.empty()) return false;
+  const ProcessOutcome outcome = run_program(gnuplot, {"-e", "set terminal pngcairo"}, {});
+  return outcome.spawn_error == 0 && WIFEXITED(outcome.wait_status) &&
+         WEXITSTATUS(outcome.wait_status) == 0;
+}
+
+}  // namespace legsync

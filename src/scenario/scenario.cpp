@@ -1,0 +1,148 @@
+#include "legsync/scenario/scenario.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "legsync/control/gain_design.hpp"
+
+namespace legsync {
+namespace {
+
+std::string number(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+void require(bool condition, const std::string& key, double value, const std::string& expected) {
+  if (!condition) throw ScenarioError(key, "got " + number(value) + ", expected " + expected);
+}
+
+void require_positive(const std::string& key, double value) {
+  require(std::isfinite(value) && value > 0.0, key, value, "a finite number > 0");
+}
+
+void require_finite(const std::string& key, const Vector2& value) {
+  for (int i = 0; i < 2; ++i) {
+    require(std::isfinite(value[i]), key + "[" + std::to_string(i) + "]", value[i], "a finite number");
+  }
+}
+
+void validate_controller(const std::string& leg, const LegSetup& setup,
+                         std::vector<std::string>& warnings) {
+  const std::string prefix = leg + ".controller.";
+  const SlidingModeParameters& c = setup.controller;
+  for (int i = 0; i < 2; ++i) require_positive(prefix + "lambda[" + std::to_string(i) + "]", c.lambda[i]);
+  if (c.switching != Switching::sign) require_positive(prefix + "boundary_layer", c.boundary_layer);
+  if (c.gain == GainType::constant) {
+    for (int i = 0; i < 2; ++i) require_positive(prefix + "k[" + std::to_string(i) + "]", c.k[i]);
+  }
+  if (c.gain == GainType::regressor || setup.bounds_given) {
+    for (int j = 0; j < 4; ++j) {
+      require(std::isfinite(c.pbar[j]) && c.pbar[j] >= 0.0, prefix + "pbar[" + std::to_string(j) + "]",
+              c.pbar[j], "a finite number >= 0");
+    }
+    require(std::isfinite(c.xi) && c.xi >= 0.0, prefix + "xi", c.xi, "a finite number >= 0");
+    for (const UnboundedParameter& u : unbounded_parameters(setup.leg, c.pbar)) {
+      warnings.push_back(prefix + "pbar[" + std::to_string(u.index) + "] = " + number(u.bound) +
+                         " does not bound |" + u.name + "| = " + number(u.magnitude) + " of the " + leg +
+                         " leg: eq. 28 no longer guarantees sliding (MODEL.md, erratum 6)");
+    }
+  }
+  require_finite(leg + ".initial.q", setup.initial_q);
+  require_finite(leg + ".initial.dq", setup.initial_dq);
+}
+
+}  // namespace
+
+double Scenario::period() const noexcept { return sync.period ? *sync.period : trajectory.period(); }
+
+double Scenario::delay() const noexcept {
+  return sync.mode == SyncMode::anti_phase ? 0.5 * period() : 0.0;
+}
+
+std::vector<std::string> validate(const Scenario& scenario) {
+  std::vector<std::string> warnings = validate_settings(scenario);
+  (void)make_trajectory(scenario);
+  return warnings;
+}
+
+std::vector<std::string> validate_settings(const Scenario& scenario) {
+  std::vector<std::string> warnings;
+  const SimulationSettings& sim = scenario.simulation;
+  require_positive("simulation.duration", sim.duration);
+  require_positive("simulation.output_dt", sim.output_dt);
+  // A bound on the table's size, so a typo in output_dt cannot fill the disk.
+  constexpr double kMaxRows = 5e7;
+  require(sim.duration / sim.output_dt <= kMaxRows, "simulation.output_dt", sim.output_dt,
+          "at most " + number(kMaxRows) + " rows over the duration (" + number(sim.duration) + " s)");
+  if (sim.integrator == IntegratorKind::dopri5) {
+    if (!sim.rtol) throw ScenarioError("simulation.rtol", "required for integrator \"dopri5\"");
+    if (!sim.atol) throw ScenarioError("simulation.atol", "required for integrator \"dopri5\"");
+    // ode45 raises a smaller rtol to 100 eps: below it the error test is rounding.
+    require(std::isfinite(*sim.rtol) && *sim.rtol >= 100.0 * std::numeric_limits<double>::epsilon(),
+            "simulation.rtol", *sim.rtol, "a finite number >= 2.2e-14 (100 machine epsilons)");
+    require_positive("simulation.atol", *sim.atol);
+    if (sim.max_step) require_positive("simulation.max_step", *sim.max_step);
+    if (sim.step) warnings.push_back("simulation.step is ignored by the adaptive integrator \"dopri5\"");
+  } else {
+    if (!sim.step) throw ScenarioError("simulation.step", "required for integrator \"rk4\"");
+    require_positive("simulation.step", *sim.step);
+    if (sim.rtol || sim.atol || sim.max_step) {
+      warnings.push_back("simulation.rtol, atol and max_step are ignored by the fixed-step integrator \"rk4\"");
+    }
+  }
+
+  const CirclePath& path = scenario.trajectory;
+  require_finite("trajectory.center", path.center);
+  require_positive("trajectory.radius", path.radius);
+  require(std::isfinite(path.omega), "trajectory.omega", path.omega, "a finite number");
+  require(std::isfinite(path.phase), "trajectory.phase", path.phase, "a finite number");
+  require(path.knee == 1 || path.knee == -1, "trajectory.knee", path.knee, "1 or -1");
+
+  if (scenario.sync.period) require_positive("sync.period", *scenario.sync.period);
+  if (scenario.sync.mode == SyncMode::anti_phase && !scenario.sync.period && path.omega == 0.0) {
+    throw ScenarioError("sync.period",
+                        "required for mode \"anti-phase\" when trajectory.omega = 0 (the path has no period)");
+  }
+  if (scenario.sync.mode == SyncMode::phase && scenario.sync.period) {
+    warnings.push_back("sync.period is ignored in mode \"phase\"");
+  }
+  require_positive("metrics.sync_tolerance", scenario.sync_tolerance);
+
+  validate_controller("master", scenario.master, warnings);
+  validate_controller("slave", scenario.slave, warnings);
+  return warnings;
+}
+
+CircleTrajectory make_trajectory(const Scenario& scenario) {
+  try {
+    return CircleTrajectory(scenario.trajectory, scenario.master.leg, scenario.simulation.duration,
+                            std::min(scenario.simulation.output_dt, 1e-3));
+  } catch (const PathError& error) {
+    // PathError's message starts with "trajectory: "; keep it as the key.
+    const std::string message = error.what();
+    const std::string prefix = "trajectory: ";
+    throw ScenarioError("trajectory", message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
+  }
+}
+
+std::string_view to_string(IntegratorKind kind) noexcept {
+  switch (kind) {
+    case IntegratorKind::dopri5: return "dopri5";
+    case IntegratorKind::rk4: return "rk4";
+  }
+  return "?";
+}
+
+std::string_view to_string(SyncMode mode) noexcept {
+  switch (mode) {
+    case SyncMode::phase: return "phase";
+    case SyncMode::anti_phase: return "anti-phase";
+  }
+  return "?";
+}
+
+}  // namespace legsync

@@ -1,0 +1,121 @@
+#include "legsync/sim/closed_loop.hpp"
+
+#include <algorithm>
+
+#include "legsync/model/kinematics.hpp"
+
+namespace legsync {
+
+MasterState MasterHistory::at(double t) const noexcept {
+  if (steps_.empty()) return MasterState::Zero();
+  // Queries mostly move forward a little: walk from the last hit, else bisect.
+  std::size_t i = std::min(cursor_, steps_.size() - 1);
+  if (t >= steps_[i].t0 && (t <= steps_[i].t1() || i + 1 == steps_.size())) {
+    // hit
+  } else if (i + 1 < steps_.size() && t >= steps_[i + 1].t0 && t <= steps_[i + 1].t1()) {
+    ++i;
+  } else {
+    const auto after = std::upper_bound(steps_.begin(), steps_.end(), t,
+                                        [](double time, const DenseStep<4>& s) { return time < s.t0; });
+    i = after == steps_.begin() ? 0 : static_cast<std::size_t>(after - steps_.begin()) - 1;
+  }
+  cursor_ = i;
+  const DenseStep<4>& step = steps_[i];
+  return step(std::clamp(t, step.t0, step.t1()));
+}
+
+ClosedLoop::ClosedLoop(const Scenario& scenario, const CircleTrajectory& trajectory,
+                       const MasterHistory* history)
+    : trajectory_(trajectory),
+      master_leg_(scenario.master.leg),
+      slave_leg_(scenario.slave.leg),
+      master_control_(scenario.master.controller),
+      slave_control_(scenario.slave.controller),
+      mode_(scenario.sync.mode),
+      delay_(scenario.delay()),
+      master_initial_q_(scenario.master.initial_q),
+      history_(history) {}
+
+void ClosedLoop::master_dynamics(double t, const MasterState& xm, DesiredState& desired,
+                                 SlidingModeOutput& control, Vector2& acceleration) const noexcept {
+  const Vector2 q = xm.head<2>();
+  const Vector2 dq = xm.tail<2>();
+  desired = trajectory_.evaluate(t);
+  const JointTrig trig(q);
+  control = sliding_mode_control(master_control_, master_leg_, trig, q, dq, desired.joints);
+  acceleration = forward_dynamics(master_leg_, trig, dq, control.tau);
+}
+
+JointReference ClosedLoop::delayed_master_reference(double t) const noexcept {
+  // SCENARIO.md: before the delay has passed, the master's initial posture at rest; then
+  // the master's state at t - d, with ddq from the master's dynamics at t - d.
+  JointReference reference;
+  if (t < delay_ || history_ == nullptr || history_->empty()) {
+    reference.q = master_initial_q_;
+    return reference;
+  }
+  const double past = t - delay_;
+  const MasterState xm = history_->at(past);
+  DesiredState desired;
+  SlidingModeOutput control;
+  master_dynamics(past, xm, desired, control, reference.ddq);
+  reference.q = xm.head<2>();
+  reference.dq = xm.tail<2>();
+  return reference;
+}
+
+ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x) const noexcept {
+  ClosedLoopEvaluation e;
+  master_dynamics(t, x.head<4>(), e.desired, e.master, e.master_acceleration);
+  if (mode_ == SyncMode::phase) {
+    e.slave_reference.q = x.segment<2>(0);
+    e.slave_reference.dq = x.segment<2>(2);
+    e.slave_reference.ddq = e.master_acceleration;
+  } else {
+    e.slave_reference = delayed_master_reference(t);
+  }
+  const Vector2 qs = x.segment<2>(4);
+  const Vector2 dqs = x.segment<2>(6);
+  const JointTrig trig(qs);
+  e.slave = sliding_mode_control(slave_control_, slave_leg_, trig, qs, dqs, e.slave_reference);
+  e.slave_acceleration = forward_dynamics(slave_leg_, trig, dqs, e.slave.tau);
+  return e;
+}
+
+void ClosedLoop::operator()(double t, const ClosedLoopState& x, ClosedLoopState& dxdt) noexcept {
+  const ClosedLoopEvaluation e = evaluate(t, x);
+  dxdt << x.segment<2>(2), e.master_acceleration, x.segment<2>(6), e.slave_acceleration;
+}
+
+OutputRow ClosedLoop::observe(double t, const ClosedLoopState& x) {
+  const ClosedLoopEvaluation e = evaluate(t, x);
+  OutputRow row;
+  row.t = t;
+  row.qd = e.desired.joints.q;
+  row.qm = x.segment<2>(0);
+  row.dqm = x.segment<2>(2);
+  row.qs = x.segment<2>(4);
+  row.dqs = x.segment<2>(6);
+  row.tau_m = e.master.tau;
+  row.tau_s = e.slave.tau;
+  row.em = e.master.error;
+  row.es = e.slave.error;
+  row.foot_d = e.desired.foot;
+  row.foot_m = forward_kinematics(master_leg_, row.qm);
+  row.foot_s = forward_kinematics(slave_leg_, row.qs);
+  row.qrs = e.slave_reference.q;
+
+  // Regressor bounds along the run, for eq. 28 gains "along a run" (legsync check).
+  const auto include = [](RegressorBound& bound, const LegModel& leg, const SlidingModeParameters& c,
+                          const Vector2& q, const Vector2& dq, const JointReference& ref) {
+    const Vector2 error = ref.q - q;
+    const Vector2 dq_r = ref.dq + c.lambda.cwiseProduct(error);
+    const Vector2 ddq_r = ref.ddq + c.lambda.cwiseProduct(ref.dq - dq);
+    bound.include(regressor(leg, JointTrig(q), dq, dq_r, ddq_r));
+  };
+  include(master_bound_, master_leg_, master_control_, row.qm, row.dqm, e.desired.joints);
+  include(slave_bound_, slave_leg_, slave_control_, row.qs, row.dqs, e.slave_reference);
+  return row;
+}
+
+}  // namespace legsync

@@ -1,0 +1,84 @@
+#include "legsync/sim/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "legsync/sim/closed_loop.hpp"
+#include "legsync/sim/dormand_prince.hpp"
+#include "legsync/sim/runge_kutta4.hpp"
+
+namespace legsync {
+
+std::vector<double> output_times(double duration, double output_dt) {
+  const long intervals = fixed_step_count(duration, output_dt);
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(intervals) + 1);
+  for (long k = 0; k < intervals; ++k) times.push_back(static_cast<double>(k) * output_dt);
+  times.push_back(duration);
+  return times;
+}
+
+SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options) {
+  SimulationResult result;
+  result.warnings = validate_settings(scenario);
+  const CircleTrajectory trajectory = make_trajectory(scenario);
+  // SCENARIO.md's wall_time_s: from the checked scenario to the rows in memory.
+  const auto start = std::chrono::steady_clock::now();
+  MasterHistory history;
+  ClosedLoop loop(scenario, trajectory, &history);
+  const SimulationSettings& sim = scenario.simulation;
+  const double duration = sim.duration;
+  result.delay = loop.delay();
+  const bool anti_phase = scenario.sync.mode == SyncMode::anti_phase;
+
+  const std::vector<double> times = output_times(duration, sim.output_dt);
+  result.rows.reserve(times.size());
+  std::size_t next_row = 0;
+
+  ClosedLoopState x;
+  x << scenario.master.initial_q, scenario.master.initial_dq, scenario.slave.initial_q,
+      scenario.slave.initial_dq;
+
+  const auto on_step = [&](const DenseStep<8>& step) {
+    if (anti_phase) history.append(step);
+    const double t1 = step.t1();
+    while (next_row < times.size() && times[next_row] <= t1) {
+      const double t = times[next_row++];
+      result.rows.push_back(loop.observe(t, step(t)));
+    }
+    if (options.progress) options.progress(t1);
+  };
+
+  // Segment boundaries: every multiple of the delay in anti-phase, else the whole run.
+  std::vector<double> boundaries{0.0};
+  if (anti_phase && result.delay > 0.0) {
+    for (double b = result.delay; b < duration * (1.0 - 1e-12); b += result.delay) boundaries.push_back(b);
+  }
+  boundaries.push_back(duration);
+
+  AdaptiveOptions adaptive;
+  if (sim.integrator == IntegratorKind::dopri5) {
+    adaptive.rtol = *sim.rtol;
+    adaptive.atol = *sim.atol;
+    // ode45's default, a tenth of the whole run (not of a segment).
+    adaptive.max_step = sim.max_step ? *sim.max_step : 0.1 * duration;
+  }
+  for (std::size_t s = 0; s + 1 < boundaries.size(); ++s) {
+    const double t0 = boundaries[s];
+    const double t1 = boundaries[s + 1];
+    if (sim.integrator == IntegratorKind::dopri5) {
+      integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
+    } else {
+      integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);
+    }
+  }
+  // Rounding may leave the last output time a hair past the last step's end.
+  while (next_row < times.size()) result.rows.push_back(loop.observe(times[next_row++], x));
+
+  result.master_regressor_bound = loop.master_regressor_bound();
+  result.slave_regressor_bound = loop.slave_regressor_bound();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace legsync

@@ -1,0 +1,89 @@
+#include "legsync/trajectory/circle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/LU>
+
+namespace legsync {
+
+void CirclePath::foot(double t, Vector2& x, Vector2& dx, Vector2& ddx) const noexcept {
+  const double angle = omega * t + phase;
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  x = center - radius * Vector2(c, s);
+  dx = radius * omega * Vector2(s, -c);
+  ddx = radius * omega * omega * Vector2(c, s);
+}
+
+double CirclePath::period() const noexcept {
+  return omega == 0.0 ? std::numeric_limits<double>::infinity()
+                      : 2.0 * std::numbers::pi / std::abs(omega);
+}
+
+CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration,
+                                   double check_spacing, double singularity_threshold)
+    : path_(path), leg_(leg) {
+  // Sample finely enough that q1 moves far less than pi between samples (the unwrapping
+  // relies on it) and at least as finely as the caller asks.
+  double spacing = check_spacing;
+  if (path.omega != 0.0) spacing = std::min(spacing, 2.0 * std::numbers::pi / (std::abs(path.omega) * 2000.0));
+  spacing = std::max(spacing, duration / 1e7);
+  const auto intervals = static_cast<std::size_t>(std::ceil(duration / spacing));
+  sample_spacing_ = intervals == 0 ? duration : duration / static_cast<double>(intervals);
+  unwrapped_q1_.reserve(intervals + 1);
+  for (std::size_t k = 0; k <= intervals; ++k) {
+    const double t = static_cast<double>(k) * sample_spacing_;
+    Vector2 x, dx, ddx;
+    path_.foot(t, x, dx, ddx);
+    const InverseKinematicsResult ik = inverse_kinematics(leg_, x, path_.knee, singularity_threshold);
+    if (ik.status != InverseKinematicsStatus::ok) {
+      std::ostringstream message;
+      message.precision(6);
+      message << "trajectory: the foot path ";
+      if (ik.status == InverseKinematicsStatus::unreachable) {
+        message << "is out of the master leg's reach at t = " << t << " s, point (x, y) = (" << x[0]
+                << ", " << x[1] << ") m: its distance from the hip, " << x.norm()
+                << " m, is outside [|l1 - l2|, l1 + l2] = [" << std::abs(leg_.l1() - leg_.l2()) << ", "
+                << leg_.l1() + leg_.l2() << "] m";
+      } else {
+        message << "passes a knee singularity (straight or folded knee, det J = 0) at t = " << t
+                << " s, point (x, y) = (" << x[0] << ", " << x[1]
+                << ") m: |sin q2| = " << std::sqrt(std::max(0.0, 1.0 - ik.D * ik.D)) << " < "
+                << singularity_threshold;
+      }
+      throw PathError(message.str(), t, x);
+    }
+    double q1 = ik.q[0];
+    if (!unwrapped_q1_.empty()) {
+      const double previous = unwrapped_q1_.back();
+      q1 += 2.0 * std::numbers::pi * std::round((previous - q1) / (2.0 * std::numbers::pi));
+    }
+    unwrapped_q1_.push_back(q1);
+  }
+}
+
+DesiredState CircleTrajectory::evaluate(double t) const noexcept {
+  DesiredState state;
+  Vector2 dx, ddx;
+  path_.foot(t, state.foot, dx, ddx);
+  const InverseKinematicsResult ik = inverse_kinematics(leg_, state.foot, path_.knee, 0.0);
+  // The constructor has checked every sample: between samples ik stays valid.
+  const double index = std::clamp(std::round(t / sample_spacing_), 0.0,
+                                   static_cast<double>(unwrapped_q1_.size() - 1));
+  const double nearest = unwrapped_q1_[static_cast<std::size_t>(index)];
+  Vector2 q = ik.q;
+  q[0] += 2.0 * std::numbers::pi * std::round((nearest - q[0]) / (2.0 * std::numbers::pi));
+  const JointTrig trig(q);
+  const Matrix2 J_inverse = jacobian(leg_, trig).inverse();
+  const Vector2 dq = J_inverse * dx;
+  state.joints.q = q;
+  state.joints.dq = dq;
+  state.joints.ddq = J_inverse * (ddx - jacobian_derivative(leg_, trig, dq) * dq);
+  return state;
+}
+
+}  // namespace legsync

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(LEGSYNC_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# One test binary per module, mirroring include/legsync/<module>.
+function(legsync_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE legsync::legsync GTest::gtest GTest::gtest_main legsync_warnings)
+  target_compile_definitions(${name} PRIVATE LEGSYNC_TEST_DATA="${LEGSYNC_TEST_DATA}"
+                                             LEGSYNC_CLI="$<TARGET_FILE:legsync_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+legsync_test(model_tests model/dynamics_test.cpp model/kinematics_test.cpp model/leg_model_test.cpp)
+if(LEGSYNC_MUJOCO_TESTS)
+  find_package(mujoco REQUIRED)
+  legsync_test(mujoco_tests model/mujoco_test.cpp)
+  target_link_libraries(mujoco_tests PRIVATE mujoco::mujoco)
+endif()
+legsync_test(trajectory_tests trajectory/circle_test.cpp)
+legsync_test(control_tests control/sliding_mode_test.cpp control/gain_design_test.cpp)
+legsync_test(sim_tests sim/dormand_prince_test.cpp sim/runge_kutta4_test.cpp sim/energy_test.cpp
+                       sim/reference_test.cpp sim/paper_test.cpp)
+target_link_libraries(sim_tests PRIVATE nlohmann_json::nlohmann_json)
+legsync_test(metrics_tests metrics/sync_metrics_test.cpp)
+legsync_test(io_tests io/scenario_reader_test.cpp io/timeseries_csv_test.cpp io/summary_json_test.cpp)
+target_link_libraries(io_tests PRIVATE nlohmann_json::nlohmann_json)
+if(LEGSYNC_BUILD_APPS)
+  legsync_test(cli_tests cli/cli_test.cpp)
+  target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(cli_tests legsync_cli)
+endif()

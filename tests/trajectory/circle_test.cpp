@@ -1,0 +1,113 @@
+// The circle in joint space: forward kinematics returns the path, the derivatives are the
+// derivatives, q1 is continuous across +-pi, and unfollowable paths are refused with their
+// time and point.
+#include "legsync/trajectory/circle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "../common/legs.hpp"
+
+namespace legsync {
+namespace {
+
+CirclePath paper_path() {
+  CirclePath path;
+  path.center = {0.5, -1.0};
+  path.radius = 0.4;
+  path.omega = std::numbers::pi / 5.0;
+  path.phase = std::numbers::pi;
+  path.knee = 1;
+  return path;
+}
+
+TEST(Circle, PaperPathStartsAtThePapersJoints) {
+  const CircleTrajectory trajectory(paper_path(), LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+  const DesiredState start = trajectory.evaluate(0.0);
+  EXPECT_NEAR(start.foot[0], 0.9, 1e-15);
+  EXPECT_NEAR(start.foot[1], -1.0, 1e-15);
+  EXPECT_NEAR(start.joints.q[0], -1.671, 5e-4);
+  EXPECT_NEAR(start.joints.q[1], 1.666, 5e-4);
+  EXPECT_DOUBLE_EQ(trajectory.period(), 10.0);
+}
+
+TEST(Circle, JointPathMapsBackToTheFootPathWithConsistentDerivatives) {
+  const LegModel leg = LegModel::from_physical(test::paper_master());
+  for (int knee : {1, -1}) {
+    CirclePath path = paper_path();
+    path.knee = knee;
+    const CircleTrajectory trajectory(path, leg, 15.0, 1e-3);
+    const double h = 1e-5;
+    for (double t = 0.05; t < 15.0; t += 0.37) {
+      const DesiredState s = trajectory.evaluate(t);
+      EXPECT_NEAR((forward_kinematics(leg, s.joints.q) - s.foot).norm(), 0.0, 1e-12);
+      EXPECT_GT(knee * s.joints.q[1], 0.0);
+      const DesiredState before = trajectory.evaluate(t - h), after = trajectory.evaluate(t + h);
+      const Vector2 dq_numeric = (after.joints.q - before.joints.q) / (2.0 * h);
+      const Vector2 ddq_numeric = (after.joints.dq - before.joints.dq) / (2.0 * h);
+      EXPECT_NEAR((dq_numeric - s.joints.dq).norm(), 0.0, 1e-7);
+      EXPECT_NEAR((ddq_numeric - s.joints.ddq).norm(), 0.0, 1e-6);
+    }
+  }
+}
+
+TEST(Circle, ThighAngleIsUnwrappedAcrossPi) {
+  // A foot circling behind and below the hip with the thigh pointing back (-x), so the
+  // principal value of q1 jumps between +pi and -pi. With l1 = l2 = 1 and the foot 1.3 m
+  // away, q1 = foot angle - q2 / 2 = foot angle - 0.86 rad: centre the foot at pi + 0.86.
+  CirclePath path;
+  path.center = {1.3 * std::cos(std::numbers::pi + 0.86), 1.3 * std::sin(std::numbers::pi + 0.86)};
+  path.radius = 0.3;
+  path.omega = 2.0;
+  path.phase = 0.0;
+  const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 20.0, 1e-3);
+  double previous = trajectory.evaluate(0.0).joints.q[0];
+  double low = previous, high = previous;
+  for (double t = 0.001; t <= 20.0; t += 0.001) {
+    const double q1 = trajectory.evaluate(t).joints.q[0];
+    EXPECT_LT(std::abs(q1 - previous), 0.01) << "at t = " << t;
+    previous = q1;
+    low = std::min(low, q1);
+    high = std::max(high, q1);
+  }
+  EXPECT_TRUE(high > std::numbers::pi || low < -std::numbers::pi) << low << " " << high;  // it crossed
+  EXPECT_LT(high - low, std::numbers::pi);
+}
+
+TEST(Circle, UnreachablePathIsRefusedWithItsTimeAndPoint) {
+  CirclePath path = paper_path();
+  path.center = {0.5, -1.5};  // reaches (0.5, -1.9) at omega t + phase = pi/2, distance 1.96 < 2
+  path.radius = 0.7;          // now (0.5, -2.2): out of reach
+  try {
+    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+    FAIL() << "accepted an unreachable path";
+  } catch (const PathError& error) {
+    EXPECT_GT((error.point() - path.center).norm(), 0.69);
+    EXPECT_GT(error.point().norm(), 2.0 - 1e-9);
+    EXPECT_GE(error.time(), 0.0);
+    EXPECT_NE(std::string(error.what()).find("t = "), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("out of the master leg's reach"), std::string::npos);
+  }
+}
+
+TEST(Circle, PathThroughTheStraightKneeIsRefusedAsSingular) {
+  CirclePath path = paper_path();
+  path.center = {0.0, -1.6};
+  path.radius = 0.4;  // touches (0, -2.0) = l1 + l2: straight knee
+  path.phase = -std::numbers::pi / 2.0 + 0.3;  // not at the start
+  try {
+    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+    FAIL() << "accepted a singular path";
+  } catch (const PathError& error) {
+    const std::string message = error.what();
+    EXPECT_TRUE(message.find("singularity") != std::string::npos ||
+                message.find("out of the master leg's reach") != std::string::npos)
+        << message;
+    EXPECT_GT(error.time(), 0.0);
+    EXPECT_NEAR(error.point().norm(), 2.0, 1e-3);
+  }
+}
+
+}  // namespace
+}  // namespace legsync
