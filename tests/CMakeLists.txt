@@ -12,7 +12,10 @@ function(legsync_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-legsync_test(model_tests model/dynamics_test.cpp model/kinematics_test.cpp model/leg_model_test.cpp)
+legsync_test(model_tests model/dynamics_test.cpp model/kinematics_test.cpp model/leg_model_test.cpp
+                         model/leg_data_test.cpp)
+# Its own binary: it replaces the global operator new to count allocations.
+legsync_test(allocation_tests model/allocation_test.cpp)
 if(LEGSYNC_MUJOCO_TESTS)
   find_package(mujoco REQUIRED)
   legsync_test(mujoco_tests model/mujoco_test.cpp)
@@ -30,4 +33,20 @@ if(LEGSYNC_BUILD_APPS)
   legsync_test(cli_tests cli/cli_test.cpp)
   target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(cli_tests legsync_cli)
+endif()
+
+# The installed, exported legsync::legsync target works for a consumer project.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# Every C++ file is clang-formatted (.clang-format).
+find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.cpp
+       ${PROJECT_SOURCE_DIR}/apps/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
+       ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  add_test(NAME clang_format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${formatted_sources})
 endif()

@@ -29,9 +29,7 @@ namespace fs = std::filesystem;
 const char* const kResultFiles[] = {"timeseries.csv", "summary.json", "figure3_legs.png",
                                     "figure4_joints.png", "figure5_torques.png"};
 
-Scenario load(const std::string& file) {
-  return file.empty() ? paper_scenario() : read_scenario_file(file);
-}
+Scenario load(const std::string& file) { return file.empty() ? paper_scenario() : read_scenario_file(file); }
 
 std::string format_time(const std::optional<double>& t) {
   if (!t) return "never";
@@ -40,7 +38,7 @@ std::string format_time(const std::optional<double>& t) {
   return out.str();
 }
 
-std::string format_vector(const Eigen::VectorXd& v, int precision = 4) {
+std::string format_vector(const Eigen::VectorXd& v, int precision = 6) {
   std::ostringstream out;
   out << std::setprecision(precision) << "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
@@ -57,7 +55,9 @@ void print_warnings(const std::vector<std::string>& warnings) {
 class Progress {
  public:
   Progress(double duration, bool enabled)
-      : duration_(duration), enabled_(enabled), terminal_(::isatty(STDERR_FILENO) != 0),
+      : duration_(duration),
+        enabled_(enabled),
+        terminal_(::isatty(STDERR_FILENO) != 0),
         start_(std::chrono::steady_clock::now()) {}
   void operator()(double t) {
     if (!enabled_) return;
@@ -203,8 +203,8 @@ int check_command(const CheckOptions& options) {
   if (scenario.sync.mode == SyncMode::anti_phase) std::cout << ", delay " << scenario.delay() << " s";
   std::cout << ", " << scenario.simulation.duration << " s)\n";
   const DesiredState start = trajectory.evaluate(0.0);
-  std::cout << "  desired path starts at foot " << format_vector(start.foot, 6) << " m, q_d(0) = "
-            << format_vector(start.joints.q, 6) << " rad\n";
+  std::cout << "  desired path starts at foot " << format_vector(start.foot, 6)
+            << " m, q_d(0) = " << format_vector(start.joints.q, 6) << " rad\n";
 
   // The path's joint references, for eq. 28 "along the path".
   std::vector<JointReference> path;
@@ -232,7 +232,8 @@ int check_command(const CheckOptions& options) {
     std::cout << "  base: alpha " << b.alpha << ", beta " << b.beta << ", epsilon " << b.epsilon << ", eta "
               << b.eta << " (kg m^2), rho1 " << b.rho1 << " kg m^2, rho2 " << b.rho2 << " 1/s^2\n";
     const SlidingModeParameters& c = setup.controller;
-    std::cout << "  controller: smc, lambda " << format_vector(c.lambda) << " 1/s, " << to_string(c.switching);
+    std::cout << "  controller: smc, lambda " << format_vector(c.lambda) << " 1/s, "
+              << to_string(c.switching);
     if (c.switching != Switching::sign) std::cout << " (boundary layer " << c.boundary_layer << " rad/s)";
     std::cout << ", " << to_string(c.gain) << " gain";
     if (c.gain == GainType::constant) std::cout << " k = " << format_vector(c.k) << " N m";

@@ -12,8 +12,8 @@ inline constexpr int kExitRunFailed = 1;
 inline constexpr int kExitBadInput = 2;
 
 struct RunOptions {
-  std::string scenario;              ///< file; empty: the embedded paper scenario
-  std::string out = "out/run";       ///< output folder
+  std::string scenario;         ///< file; empty: the embedded paper scenario
+  std::string out = "out/run";  ///< output folder
   bool figures = true;
   bool quiet = false;
   std::optional<double> rtol, atol, max_step, step;  ///< overrides of [simulation]
@@ -21,7 +21,7 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 struct CheckOptions {
-  std::string scenario;  ///< file; empty: the embedded paper scenario
+  std::string scenario;    ///< file; empty: the embedded paper scenario
   bool along_run = false;  ///< also simulate, for the eq. 28 gains along the closed-loop run
 };
 int check_command(const CheckOptions& options);

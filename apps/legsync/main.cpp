@@ -1,6 +1,5 @@
 // legsync: simulate, check and plot master-slave synchronization of planar two-link legs.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "commands.hpp"
@@ -18,11 +17,12 @@ int main(int argc, char** argv) {
   RunOptions run;
   CLI::App* run_app = app.add_subcommand(
       "run", "Simulate a scenario and write timeseries.csv, summary.json and the paper's figures 3-5");
-  run_app->add_option("scenario", run.scenario, "Scenario file (TOML, docs/scenario.md); default: the "
-                                                "embedded paper scenario (`legsync scenario paper`)");
+  run_app->add_option("scenario", run.scenario,
+                      "Scenario file (TOML, docs/scenario.md); default: the "
+                      "embedded paper scenario (`legsync scenario paper`)");
   run_app->add_option("-o,--out", run.out, "Output folder, created if missing")->capture_default_str();
-  run_app->add_flag("--no-figures", [&](std::int64_t) { run.figures = false; },
-                    "Skip the PNG figures (no gnuplot needed)");
+  run_app->add_flag(
+      "--no-figures", [&](std::int64_t) { run.figures = false; }, "Skip the PNG figures (no gnuplot needed)");
   run_app->add_flag("-q,--quiet", run.quiet, "Print nothing but errors");
   run_app->add_option("--rtol", run.rtol, "Override simulation.rtol (dopri5)");
   run_app->add_option("--atol", run.atol, "Override simulation.atol (dopri5)");
@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
 
   CheckOptions check;
   CLI::App* check_app = app.add_subcommand(
-      "check", "Validate a scenario without running it; print both legs' base parameters, the eq. 28 "
-               "gains and whether each pbar bounds its leg's |p|");
+      "check",
+      "Validate a scenario without running it; print both legs' base parameters, the eq. 28 "
+      "gains and whether each pbar bounds its leg's |p|");
   check_app->add_option("scenario", check.scenario, "Scenario file; default: the embedded paper scenario");
   check_app->add_flag("--along-run", check.along_run,
                       "Also simulate (no files written) and give the eq. 28 gains with |Y| bounded "

@@ -1,5 +1,7 @@
 #include "legsync/io/scenario_reader.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -7,23 +9,31 @@
 #include <sstream>
 #include <string>
 
-#include <toml++/toml.h>
-
 namespace legsync {
 namespace {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -56,8 +66,8 @@ class TableReader {
   [[nodiscard]] const toml::node& require(std::string_view name, std::string_view expected) const {
     const toml::node* node = table_.get(name);
     if (node == nullptr) {
-      throw ScenarioError(key(name), "missing required key (expected " + std::string(expected) + ")" +
-                                         where(table_));
+      throw ScenarioError(key(name),
+                          "missing required key (expected " + std::string(expected) + ")" + where(table_));
     }
     return *node;
   }
@@ -111,7 +121,8 @@ class TableReader {
       fail(key(name), node, "expected " + expected + ", got " + std::to_string(array->size()) + " elements");
     }
     Eigen::Matrix<double, N, 1> values;
-    for (int i = 0; i < N; ++i) values[i] = as_number((*array)[static_cast<std::size_t>(i)], key(name) + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < N; ++i)
+      values[i] = as_number((*array)[static_cast<std::size_t>(i)], key(name) + "[" + std::to_string(i) + "]");
     return values;
   }
 
@@ -165,8 +176,9 @@ LegModel read_leg(const TableReader& t) {
   }
   if (!physical_given.empty() && !base_given.empty()) {
     throw ScenarioError(t.path(), "gives keys of both forms: physical (" + physical_given + ") and base (" +
-                                       base_given + "); use one of `m1 l1 lc1 I1 me lce Ie delta_e l2` or "
-                                       "`alpha beta epsilon eta rho1 rho2 l1 l2`");
+                                      base_given +
+                                      "); use one of `m1 l1 lc1 I1 me lce Ie delta_e l2` or "
+                                      "`alpha beta epsilon eta rho1 rho2 l1 l2`");
   }
   try {
     if (!base_given.empty()) {
@@ -206,7 +218,8 @@ SlidingModeParameters read_controller(const TableReader& t, bool& bounds_given) 
   const std::string switching = t.string("switching", {"sign", "saturation", "tanh"});
   c.switching = switching == "sign" ? Switching::sign
                                     : (switching == "saturation" ? Switching::saturation : Switching::tanh);
-  if (c.switching != Switching::sign || t.has("boundary_layer")) c.boundary_layer = t.number("boundary_layer");
+  if (c.switching != Switching::sign || t.has("boundary_layer"))
+    c.boundary_layer = t.number("boundary_layer");
   const std::string gain = t.string("gain", {"regressor", "constant"});
   c.gain = gain == "regressor" ? GainType::regressor : GainType::constant;
   if (c.gain == GainType::constant) c.k = t.numbers<2>("k");
@@ -238,8 +251,8 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   } catch (const toml::parse_error& error) {
     const toml::source_position begin = error.source().begin;
     throw ScenarioError("", std::string(source) + ":" + std::to_string(begin.line) + ":" +
-                                std::to_string(begin.column) + ": not valid TOML: " +
-                                std::string(error.description()));
+                                std::to_string(begin.column) +
+                                ": not valid TOML: " + std::string(error.description()));
   }
   const TableReader root(document, "");
   root.allow_only({"name", "simulation", "trajectory", "sync", "master", "slave", "metrics"});
@@ -249,7 +262,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   SimulationSettings sim;
   sim.duration = sim_table.number("duration");
   sim.integrator = sim_table.string("integrator", {"dopri5", "rk4"}) == "dopri5" ? IntegratorKind::dopri5
-                                                                                  : IntegratorKind::rk4;
+                                                                                 : IntegratorKind::rk4;
   sim.rtol = sim_table.optional_number("rtol");
   sim.atol = sim_table.optional_number("atol");
   sim.max_step = sim_table.optional_number("max_step");
@@ -271,8 +284,8 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   const TableReader sync_table = root.table("sync");
   sync_table.allow_only({"mode", "period"});
   SyncSettings sync;
-  sync.mode = sync_table.string("mode", {"phase", "anti-phase"}) == "phase" ? SyncMode::phase
-                                                                            : SyncMode::anti_phase;
+  sync.mode =
+      sync_table.string("mode", {"phase", "anti-phase"}) == "phase" ? SyncMode::phase : SyncMode::anti_phase;
   sync.period = sync_table.optional_number("period");
 
   LegSetup master = read_leg_setup(root.table("master"));
@@ -281,13 +294,22 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   const TableReader metrics = root.table("metrics", false);
   metrics.allow_only({"sync_tolerance"});
 
-  Scenario scenario{root.optional_string("name", "scenario"), sim, path, sync, master, slave,
+  Scenario scenario{root.optional_string("name", "scenario"),
+                    sim,
+                    path,
+                    sync,
+                    master,
+                    slave,
                     metrics.optional_number("sync_tolerance").value_or(0.01)};
   (void)validate(scenario);
   return scenario;
 }
 
 Scenario read_scenario_file(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw ScenarioError("", "cannot read the scenario file " + path.string() + ": it is a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError("", "cannot read the scenario file " + path.string());
   std::ostringstream text;

@@ -9,9 +9,9 @@ std::optional<double> settling_time(std::span<const double> time, std::span<cons
                                     double tolerance) {
   std::size_t i = error.size();
   while (i > 0 && !(std::abs(error[i - 1]) >= tolerance)) --i;
-  if (i == 0) return 0.0;              // no row at or above the tolerance
+  if (i == 0) return 0.0;                      // no row at or above the tolerance
   if (i == error.size()) return std::nullopt;  // the last row is
-  return time[i];                      // the row after the last one at or above it
+  return time[i];                              // the row after the last one at or above it
 }
 
 double amplitude_tolerance(std::span<const double> signal, double fraction) {

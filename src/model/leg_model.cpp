@@ -23,8 +23,8 @@ void require_finite(const char* parameter, double value) {
 
 BaseLegParameters base_parameters(const PhysicalLegParameters& leg, double gravity) {
   BaseLegParameters base;
-  base.alpha = leg.I1 + leg.m1 * leg.lc1 * leg.lc1 + leg.Ie + leg.me * leg.lce * leg.lce +
-               leg.me * leg.l1 * leg.l1;
+  base.alpha =
+      leg.I1 + leg.m1 * leg.lc1 * leg.lc1 + leg.Ie + leg.me * leg.lce * leg.lce + leg.me * leg.l1 * leg.l1;
   base.beta = leg.Ie + leg.me * leg.lce * leg.lce;
   base.epsilon = leg.me * leg.l1 * leg.lce * std::cos(leg.delta_e);
   base.eta = leg.me * leg.l1 * leg.lce * std::sin(leg.delta_e);
@@ -37,8 +37,8 @@ BaseLegParameters base_parameters(const PhysicalLegParameters& leg, double gravi
 
 LegModel LegModel::from_physical(const PhysicalLegParameters& physical, double gravity) {
   const std::pair<const char*, double> all[] = {
-      {"m1", physical.m1}, {"l1", physical.l1}, {"lc1", physical.lc1},
-      {"I1", physical.I1}, {"me", physical.me}, {"lce", physical.lce},
+      {"m1", physical.m1}, {"l1", physical.l1},           {"lc1", physical.lc1},
+      {"I1", physical.I1}, {"me", physical.me},           {"lce", physical.lce},
       {"Ie", physical.Ie}, {"delta_e", physical.delta_e}, {"l2", physical.l2}};
   for (const auto& [name, value] : all) require_finite(name, value);
   require_finite("gravity", gravity);
@@ -50,9 +50,20 @@ LegModel LegModel::from_physical(const PhysicalLegParameters& physical, double g
   require(physical.lce > 0.0, "lce", physical.lce, "a length > 0 m");
   require(physical.I1 >= 0.0, "I1", physical.I1, "an inertia >= 0 kg m^2");
   require(physical.Ie >= 0.0, "Ie", physical.Ie, "an inertia >= 0 kg m^2");
-  LegModel model = from_base(base_parameters(physical, gravity));
-  model.physical_ = physical;
-  return model;
+  if (!(physical.Ie + physical.me * physical.lce * physical.lce > 0.0)) {
+    // Two parameters are at fault together: name the leg, not one of them.
+    throw LegParameterError("",
+                            "beta = Ie + me lce^2 = 0: expected > 0 (a shank with neither mass nor "
+                            "inertia has no dynamics)");
+  }
+  try {
+    LegModel model = from_base(base_parameters(physical, gravity));
+    model.physical_ = physical;
+    return model;
+  } catch (const LegParameterError& error) {
+    // A base-form refusal would name a key the physical form does not have: name the leg.
+    throw LegParameterError("", std::string("the physical parameters give ") + error.what());
+  }
 }
 
 LegModel LegModel::from_base(const BaseLegParameters& base) {
@@ -66,8 +77,8 @@ LegModel LegModel::from_base(const BaseLegParameters& base) {
   // det H(q) = alpha beta - beta^2 - (epsilon c2 + eta s2)^2 >= alpha beta - beta^2 - r^2,
   // r^2 = epsilon^2 + eta^2, with equality at some q2: H is positive definite for every q
   // exactly when this margin is positive.
-  const double margin = base.alpha * base.beta - base.beta * base.beta -
-                        base.epsilon * base.epsilon - base.eta * base.eta;
+  const double margin =
+      base.alpha * base.beta - base.beta * base.beta - base.epsilon * base.epsilon - base.eta * base.eta;
   const double scale = base.alpha * base.beta;
   if (!(margin > 1e-12 * std::abs(scale))) {
     std::ostringstream message;

@@ -14,12 +14,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <locale>
 #include <optional>
-#include <span>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 #include "legsync/io/atomic_file.hpp"
@@ -34,11 +36,20 @@ namespace {
 // A 1600 px wide panel shows no more than that many distinct x positions; 20000 points per
 // curve keeps the chattering visible while a long or finely sampled run stays small.
 constexpr std::size_t kMaxPointsPerCurve = 20000;
+// The zooms keep every row of a finer run (2 s at 0.1 ms) so the chattering is not aliased.
+constexpr std::size_t kMaxPointsPerZoomCurve = 40000;
 // The paper's zooms (figures 4 and 5): q1 over the first 0.6 s, q2 and the torques over 2 s.
 constexpr double kJointOneZoom = 0.6;
 constexpr double kJointTwoZoom = 2.0;
 constexpr double kTorqueZoom = 2.0;
 constexpr int kIntermediatePostures = 6;
+// The width of one graph of the 2x2 figures (4 and 5), a fraction of the figure's width: the
+// multiplot margins 0.07 and 0.98 less the spacing 0.08, halved.
+constexpr double kPanelWidth = (0.98 - 0.07 - 0.08) / 2.0;
+// Figure 3's key in two columns: about this many characters wide, each about this many font
+// sizes (pt, at the terminal's 72 dpi: pixels) wide, as gnuplot lays them out.
+constexpr double kKeyCharacters = 66.0;
+constexpr double kCharacterWidth = 0.7;
 // Panel (d) of figure 5 shows the errors within this many tolerances of zero.
 constexpr double kToleranceZoomFactor = 2.5;
 // gnuplot's messages rarely exceed this; a runaway log must not flood the exception.
@@ -209,7 +220,7 @@ class DataText {
 /// The rows with t <= t_end, at most about max_points of them evenly strided, the last one
 /// always kept so a curve ends where the data end.
 std::vector<std::size_t> plotted_rows(const std::vector<OutputRow>& rows, double t_end,
-                                      std::size_t max_points = kMaxPointsPerCurve) {
+                                      std::size_t max_points) {
   const auto end = std::upper_bound(rows.begin(), rows.end(), t_end,
                                     [](double t, const OutputRow& row) { return t < row.t; });
   const auto count = static_cast<std::size_t>(end - rows.begin());
@@ -227,19 +238,26 @@ std::array<Vector2, 3> leg_points(const LegModel& leg, const Vector2& q) {
   return {Vector2::Zero(), knee, forward_kinematics(leg, q)};
 }
 
-/// The text size, pt: 14 at the default 1600x1000 px, in proportion otherwise.
+/// The figure's size relative to the default 1600x1000 px.
+double size_scale(const FigureOptions& options) {
+  return std::min(options.width / 1600.0, options.height / 1000.0);
+}
+
+/// The text size, pt: 14 at the default size, in proportion otherwise (8 at least).
 int font_size(const FigureOptions& options) {
-  const double scale = std::min(options.width / 1600.0, options.height / 1000.0);
-  return std::max(8, static_cast<int>(std::lround(14.0 * scale)));
+  return std::max(8, static_cast<int>(std::lround(14.0 * size_scale(options))));
 }
 
 /// The common part of every script: terminal, output, fonts, missing-data marker.
 std::ostringstream script_header(const FigureOptions& options, const std::filesystem::path& png) {
   std::ostringstream script;
   script.imbue(std::locale::classic());  // no digit grouping in sizes
+  // Line widths and point sizes in the scripts are for the default size.
+  const double line_scale = std::clamp(size_scale(options), 0.5, 3.0);
   script << "set encoding utf8\n"
-         << "set terminal pngcairo enhanced size " << options.width << "," << options.height
-         << " font 'sans," << font_size(options) << "' linewidth 1\n"
+         << "set terminal pngcairo enhanced size " << options.width << "," << options.height << " font 'sans,"
+         << font_size(options) << "' linewidth " << number(line_scale) << "\n"
+         << "set pointsize " << number(line_scale) << "\n"
          << "set output " << gnuplot_path(png) << "\n"
          << "set datafile missing '?'\n"
          << "set grid lc rgb '#d8d8d8'\n"
@@ -247,23 +265,43 @@ std::ostringstream script_header(const FigureOptions& options, const std::filesy
          // Keys just above the graphs, under their titles: inside they would hide curves that
          // fill the whole panel.
          << "set key at graph 0.5, graph 1.02 center bottom horizontal Left reverse box"
-         << " samplen 2.5 height 0.5\n"
-         << "set title offset 0,1.7\n";
+         << " samplen 2.5 height 0.5\n";
   return script;
 }
 
 /// `set multiplot` with a page title naming the scenario (noenhanced: the name is the user's)
 /// and fixed margins (screen fractions), so every graph has the same size and the room above
 /// (and for figure 3 below) it that its title and key need.
-std::string multiplot(int panel_rows, int panel_columns, std::string_view figure,
-                      const Scenario& scenario, const FigureOptions& options, double top = 0.86,
-                      double vertical_gap = 0.17) {
+std::string multiplot(int panel_rows, int panel_columns, std::string_view figure, const Scenario& scenario,
+                      const FigureOptions& options, double top = 0.86, double vertical_gap = 0.17) {
   constexpr double kBottom = 0.07;
-  return "set multiplot layout " + std::to_string(panel_rows) + "," +
-         std::to_string(panel_columns) + " title " +
-         gnuplot_string(std::string(figure) + " — scenario \"" + scenario.name + "\"") +
+  return "set multiplot layout " + std::to_string(panel_rows) + "," + std::to_string(panel_columns) +
+         " title " + gnuplot_string(std::string(figure) + " — scenario \"" + scenario.name + "\"") +
          " font '," + std::to_string(font_size(options) + 4) + "' noenhanced margins 0.07,0.98," +
          number(kBottom) + "," + number(top) + " spacing 0.08," + number(vertical_gap) + "\n";
+}
+
+/// How many rows a horizontal key of these entries takes above a graph of a 2x2 multiplot:
+/// gnuplot gives every entry the width of the widest, about 0.85 font sizes per character
+/// plus the sample.
+int key_rows_above(std::initializer_list<std::string_view> titles, const FigureOptions& options) {
+  std::size_t widest = 0;
+  for (const std::string_view title : titles) {
+    // Enhanced-text markup and UTF-8 continuation bytes take no room.
+    const auto visible = std::count_if(title.begin(), title.end(), [](char c) {
+      return c != '_' && c != '{' && c != '}' && (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+    });
+    widest = std::max(widest, static_cast<std::size_t>(visible));
+  }
+  const double entry_width = (static_cast<double>(widest) + 5.5) * 0.85 * font_size(options);
+  const double graph_width = kPanelWidth * options.width;
+  const auto per_row = std::max<std::size_t>(1, static_cast<std::size_t>(graph_width / entry_width));
+  return static_cast<int>((titles.size() + per_row - 1) / per_row);
+}
+
+/// Lifts the panel titles above a key of `key_rows` rows just above the graph.
+std::string title_above_key(int key_rows) {
+  return "set title offset 0," + number(0.5 + 1.2 * key_rows) + "\n";
 }
 
 // ---------------------------------------------------------------------------------------
@@ -278,6 +316,7 @@ struct LegPanel {
   Vector2 idle_q;
   Vector2 start_q;
   std::string start_label;
+  std::string desired_label;
   std::filesystem::path data;
 };
 
@@ -303,7 +342,7 @@ void write_leg_data(const LegPanel& panel, const std::vector<OutputRow>& rows, b
     box_min = box_min.cwiseMin(p);
     box_max = box_max.cwiseMax(p);
   };
-  const std::vector<std::size_t> indices = plotted_rows(rows, rows.back().t);
+  const std::vector<std::size_t> indices = plotted_rows(rows, rows.back().t, kMaxPointsPerCurve);
   for (const std::size_t i : indices) {
     data.row({rows[i].foot_d[0], rows[i].foot_d[1]});
     include(rows[i].foot_d);
@@ -339,9 +378,8 @@ void write_leg_data(const LegPanel& panel, const std::vector<OutputRow>& rows, b
   for (const std::size_t i : intermediate_rows(rows)) {
     const Vector2 foot = forward_kinematics(*panel.leg, joints(i));
     // A leg at rest (the slave before an anti-phase delay) keeps the first time only.
-    if (std::any_of(labelled_feet.begin(), labelled_feet.end(), [&](const Vector2& other) {
-          return (other - foot).norm() < label_distance;
-        })) {
+    if (std::any_of(labelled_feet.begin(), labelled_feet.end(),
+                    [&](const Vector2& other) { return (other - foot).norm() < label_distance; })) {
       continue;
     }
     labelled_feet.push_back(foot);
@@ -359,12 +397,12 @@ std::string figure3_script(const Scenario& scenario, const SimulationResult& res
                            const std::filesystem::path& work) {
   const std::vector<OutputRow>& rows = result.rows;
   std::array<LegPanel, 2> panels = {
-      LegPanel{"Master leg (natural)", "m", &scenario.master.leg, kMasterColour,
-               kMasterPastelColour, scenario.master.initial_q, rows.front().qd,
-               "path start q_d(0)", work / "figure3_master.dat"},
-      LegPanel{"Slave leg (prosthesis)", "s", &scenario.slave.leg, kSlaveColour,
-               kSlavePastelColour, scenario.slave.initial_q, rows.front().qrs,
-               "reference start q_{rs}(0)", work / "figure3_slave.dat"}};
+      LegPanel{"Master leg (natural)", "m", &scenario.master.leg, kMasterColour, kMasterPastelColour,
+               scenario.master.initial_q, rows.front().qd, "path start q_d(0)", "desired foot path x_d",
+               work / "figure3_master.dat"},
+      LegPanel{"Slave leg (prosthesis)", "s", &scenario.slave.leg, kSlaveColour, kSlavePastelColour,
+               scenario.slave.initial_q, rows.front().qrs, "reference start q_{rs}(0)",
+               "desired path x_d (master's)", work / "figure3_slave.dat"}};
   Vector2 box_min = Vector2::Zero();  // the hip is always shown
   Vector2 box_max = Vector2::Zero();
   write_leg_data(panels[0], rows, true, scenario.trajectory.center, box_min, box_max);
@@ -376,16 +414,23 @@ std::string figure3_script(const Scenario& scenario, const SimulationResult& res
   // Both graphs placed explicitly (screen fractions) with the same ranges and a height in
   // proportion to the width in pixels: one metre is as long along x as along y, and the
   // same in both panels.
-  constexpr double kTop = 0.87;          // below the page title and the panel titles
-  constexpr double kLowestBottom = 0.2;  // above the x label and the key
-  constexpr double kGap = 0.08;
+  constexpr double kTop = 0.87;  // below the page title and the panel titles
+  constexpr double kGap = 0.07;
+  const double pixel_ratio = static_cast<double>(options.width) / options.height;
+  double panel_width = (0.99 - 0.06 - kGap) / 2.0;
+  // The key below the graph needs the tic labels, the x label and its rows: one column of
+  // six entries where the height allows, else two columns where they fit the width.
+  const double line_height = 1.5 * font_size(options) / options.height;  // screen fraction
+  const double x_label_height = 3.5 * line_height;
+  const auto room_below = [&](int key_rows) { return x_label_height + (1.5 + key_rows) * line_height; };
   const Vector2 extent = box_max - box_min;
   const double aspect = extent[1] / extent[0];
-  const double pixel_ratio = static_cast<double>(options.width) / options.height;
-  double panel_width = (0.98 - 0.07 - kGap) / 2.0;
   double graph_height = panel_width * pixel_ratio * aspect;
-  if (graph_height > kTop - kLowestBottom) {
-    graph_height = kTop - kLowestBottom;
+  const bool two_columns_fit =
+      kKeyCharacters * kCharacterWidth * font_size(options) <= panel_width * options.width;
+  const int key_rows = graph_height <= kTop - room_below(6) || !two_columns_fit ? 6 : 3;
+  if (graph_height > kTop - room_below(key_rows)) {
+    graph_height = kTop - room_below(key_rows);
     panel_width = graph_height / (pixel_ratio * aspect);
   }
   const double top = kTop;
@@ -394,8 +439,7 @@ std::string figure3_script(const Scenario& scenario, const SimulationResult& res
 
   std::ostringstream script = script_header(options, png);
   script << "set multiplot title "
-         << gnuplot_string("Figure 3: legs and desired foot path — scenario \"" + scenario.name +
-                           "\"")
+         << gnuplot_string("Figure 3: legs and desired foot path — scenario \"" + scenario.name + "\"")
          << " font '," << font_size(options) + 4 << "' noenhanced\n"
          << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
          << "set xrange [" << number(box_min[0]) << ":" << number(box_max[0]) << "]\n"
@@ -411,16 +455,17 @@ std::string figure3_script(const Scenario& scenario, const SimulationResult& res
     script << "set lmargin at screen " << number(left) << "\n"
            << "set rmargin at screen " << number(left + panel_width) << "\n"
            << "set key at screen " << number(left + 0.5 * panel_width) << ", screen "
-           << number(bottom - 0.075) << " center top vertical maxrows 3 samplen 2 width -7\n";
+           << number(bottom - x_label_height) << " center top vertical maxrows " << key_rows
+           << " samplen 2 width -7\n";
     left += panel_width + kGap;
     script << "set title "
            << gnuplot_string(panel.title + ": l_1 = " + rounded(panel.leg->l1()) +
                              " m, l_2 = " + rounded(panel.leg->l2()) + " m")
            << "\n"
-           << "plot " << d << " index 0 with lines dt 2 lw 2 lc rgb '" << kDesiredColour
-           << "' title 'desired foot path x_d (master''s)', \\\n"
-           << "  " << d << " index 1 with lines lw 1.5 lc rgb '" << panel.colour
-           << "' title 'foot trace x_" << sym << "', \\\n"
+           << "plot " << d << " index 0 with lines dt 2 lw 2 lc rgb '" << kDesiredColour << "' title "
+           << gnuplot_string(panel.desired_label) << ", \\\n"
+           << "  " << d << " index 1 with lines lw 1.5 lc rgb '" << panel.colour << "' title 'foot trace x_"
+           << sym << "', \\\n"
            << "  " << d << " index 2 with linespoints lw 4 pt 7 ps 1.4 lc rgb '" << kIdleColour
            << "' title 'idle posture q_" << sym << "(0)', \\\n"
            << "  " << d << " index 3 with linespoints dt 3 lw 3 pt 6 ps 1.6 lc rgb '#303030'"
@@ -450,9 +495,10 @@ std::string figure4_script(const Scenario& scenario, const SimulationResult& res
   const std::filesystem::path whole = work / "figure4_whole.dat";
   const std::filesystem::path zoom = work / "figure4_zoom.dat";
   // Columns: 1 t, 2-3 qd, 4-5 qm, 6-7 qs, 8-9 qrs.
-  for (const auto& [path, end] : {std::pair{whole, t_end}, std::pair{zoom, zoom_end}}) {
+  for (const auto& [path, end, max_points] :
+       {std::tuple{whole, t_end, kMaxPointsPerCurve}, std::tuple{zoom, zoom_end, kMaxPointsPerZoomCurve}}) {
     DataText data;
-    for (const std::size_t i : plotted_rows(rows, end)) {
+    for (const std::size_t i : plotted_rows(rows, end, max_points)) {
       const OutputRow& r = rows[i];
       data.row({r.t, r.qd[0], r.qd[1], r.qm[0], r.qm[1], r.qs[0], r.qs[1], r.qrs[0], r.qrs[1]});
     }
@@ -462,11 +508,15 @@ std::string figure4_script(const Scenario& scenario, const SimulationResult& res
   const bool show_reference = scenario.sync.mode == SyncMode::anti_phase;
 
   std::ostringstream script = script_header(options, png);
-  script << multiplot(2, 2, "Figure 4: joint positions", scenario, options,
-                      show_reference ? 0.84 : 0.86, show_reference ? 0.2 : 0.17)
-         << "set xlabel 't [s]'\n";
-  // Four key entries take two rows above the graph: lift the title above both.
-  if (show_reference) script << "set title offset 0,2.9\n";
+  // The widest titles of the key below, to know how many rows it takes.
+  const int key_rows =
+      show_reference
+          ? key_rows_above({"slave q_{s1}", "master q_{m1}", "reference q_{rs1}", "desired q_{d1}"}, options)
+          : key_rows_above({"slave q_{s1}", "master q_{m1}", "desired q_{d1}"}, options);
+  const double extra_rows = static_cast<double>(key_rows - 1);
+  script << multiplot(2, 2, "Figure 4: joint positions", scenario, options, 0.86 - 0.025 * extra_rows,
+                      0.17 + 0.03 * extra_rows)
+         << title_above_key(key_rows) << "set xlabel 't [s]'\n";
   struct Panel {
     std::string title;
     int joint;  // 0 or 1
@@ -474,8 +524,7 @@ std::string figure4_script(const Scenario& scenario, const SimulationResult& res
     const std::filesystem::path* data;
   };
   const std::array<Panel, 4> panels = {
-      Panel{"(a) q_1, whole run", 0, t_end, &whole},
-      Panel{"(b) q_2, whole run", 1, t_end, &whole},
+      Panel{"(a) q_1, whole run", 0, t_end, &whole}, Panel{"(b) q_2, whole run", 1, t_end, &whole},
       Panel{"(c) q_1, zoom on t ≤ " + rounded(std::min(kJointOneZoom, t_end)) + " s", 0,
             std::min(kJointOneZoom, t_end), &zoom},
       Panel{"(d) q_2, zoom on t ≤ " + rounded(std::min(kJointTwoZoom, t_end)) + " s", 1,
@@ -487,16 +536,16 @@ std::string figure4_script(const Scenario& scenario, const SimulationResult& res
     script << "set title " << gnuplot_string(panel.title) << "\n"
            << "set ylabel 'q_" << j << " [rad]'\n"
            << "set xrange [0:" << number(panel.end) << "]\n"
-           << "plot " << d << " using 1:" << column + 4 << " with lines lw 4 lc rgb '"
-           << kSlaveColour << "' title 'slave q_{s" << j << "}', \\\n"
-           << "  " << d << " using 1:" << column + 2 << " with lines lw 2 lc rgb '"
-           << kMasterColour << "' title 'master q_{m" << j << "}', \\\n";
+           << "plot " << d << " using 1:" << column + 4 << " with lines lw 4 lc rgb '" << kSlaveColour
+           << "' title 'slave q_{s" << j << "}', \\\n"
+           << "  " << d << " using 1:" << column + 2 << " with lines lw 2 lc rgb '" << kMasterColour
+           << "' title 'master q_{m" << j << "}', \\\n";
     if (show_reference) {
-      script << "  " << d << " using 1:" << column + 6 << " with lines dt 4 lw 2 lc rgb '"
-             << kReferenceColour << "' title 'reference q_{rs" << j << "}', \\\n";
+      script << "  " << d << " using 1:" << column + 6 << " with lines dt 4 lw 2 lc rgb '" << kReferenceColour
+             << "' title 'reference q_{rs" << j << "}', \\\n";
     }
-    script << "  " << d << " using 1:" << column << " with lines dt 2 lw 2 lc rgb '"
-           << kDesiredColour << "' title 'desired q_{d" << j << "}'\n";
+    script << "  " << d << " using 1:" << column << " with lines dt 2 lw 2 lc rgb '" << kDesiredColour
+           << "' title 'desired q_{d" << j << "}'\n";
   }
   script << "unset multiplot\n";
   return script.str();
@@ -559,8 +608,8 @@ TorqueRange torque_range(const std::vector<OutputRow>& rows, double end) {
       }
     }
     if (low < range.low || high > range.high) {
-      peaks += std::string(peaks.empty() ? "" : ", ") + curve.name + " " + rounded(low, 4) +
-               " … " + rounded(high, 4);
+      peaks += std::string(peaks.empty() ? "" : ", ") + curve.name + " " + rounded(low, 4) + " … " +
+               rounded(high, 4);
     }
   }
   range.clipped = !peaks.empty();
@@ -583,9 +632,10 @@ std::string figure5_script(const Scenario& scenario, const SimulationResult& res
   const std::filesystem::path whole = work / "figure5_whole.dat";
   const std::filesystem::path zoom = work / "figure5_zoom.dat";
   // Columns: 1 t, 2-3 tau_m, 4-5 tau_s, 6-7 es.
-  for (const auto& [path, end] : {std::pair{whole, t_end}, std::pair{zoom, zoom_end}}) {
+  for (const auto& [path, end, max_points] :
+       {std::tuple{whole, t_end, kMaxPointsPerCurve}, std::tuple{zoom, zoom_end, kMaxPointsPerZoomCurve}}) {
     DataText data;
-    for (const std::size_t i : plotted_rows(rows, end)) {
+    for (const std::size_t i : plotted_rows(rows, end, max_points)) {
       const OutputRow& r = rows[i];
       data.row({r.t, r.tau_m[0], r.tau_m[1], r.tau_s[0], r.tau_s[1], r.es[0], r.es[1]});
     }
@@ -596,20 +646,20 @@ std::string figure5_script(const Scenario& scenario, const SimulationResult& res
   const std::string percent = rounded(100.0 * scenario.sync_tolerance) + " %";
 
   std::ostringstream script = script_header(options, png);
-  script << multiplot(2, 2, "Figure 5: torques and synchronization errors", scenario, options)
-         << "set xlabel 't [s]'\n"
+  const int key_rows = key_rows_above({"τ_{s1}", "τ_{s2}", "τ_{m1}", "τ_{m2}"}, options);
+  script << multiplot(2, 2, "Figure 5: torques and synchronization errors", scenario, options,
+                      0.86 - 0.025 * static_cast<double>(key_rows - 1))
+         << title_above_key(key_rows) << "set xlabel 't [s]'\n"
          << "set style textbox opaque noborder\n";
 
-  const auto torque_panel = [&](const std::string& title, double end,
-                                const std::filesystem::path& data) {
+  const auto torque_panel = [&](const std::string& title, double end, const std::filesystem::path& data) {
     const TorqueRange range = torque_range(rows, end);
     script << "set title " << gnuplot_string(title) << "\n"
            << "set xrange [0:" << number(end) << "]\n";
     if (range.clipped) {
       script << "set yrange [" << number(range.low) << ":" << number(range.high) << "]\n"
              << "set label 10 " << gnuplot_string(range.note)
-             << " at graph 0.015, graph 0.04 left front boxed font '," << font_size(options) - 2
-             << "'\n";
+             << " at graph 0.015, graph 0.04 left front boxed font '," << font_size(options) - 2 << "'\n";
     } else {
       script << "set autoscale y\nunset label 10\n";
     }
@@ -625,8 +675,7 @@ std::string figure5_script(const Scenario& scenario, const SimulationResult& res
   };
   script << "set ylabel 'τ [N m]'\n";
   torque_panel("(a) joint torques, whole run", t_end, whole);
-  torque_panel("(b) joint torques, zoom on t ≤ " + rounded(zoom_end) + " s (chattering)", zoom_end,
-               zoom);
+  torque_panel("(b) joint torques, zoom on t ≤ " + rounded(zoom_end) + " s (chattering)", zoom_end, zoom);
   script << "unset label 10\nset autoscale y\n";
 
   // Sync instants as vertical markers (none at t = 0: that is the axis itself).
@@ -635,28 +684,24 @@ std::string figure5_script(const Scenario& scenario, const SimulationResult& res
   for (int joint = 0; joint < 2; ++joint) {
     const std::optional<double>& time = metrics.sync_time[joint];
     if (time && *time > 0.0) {
-      script << "set arrow " << arrow++ << " from first " << number(*time)
-             << ", graph 0 to first " << number(*time) << ", graph 1 nohead dt 3 lw 2 lc rgb '"
-             << joint_colours[joint] << "' back\n";
+      script << "set arrow " << arrow++ << " from first " << number(*time) << ", graph 0 to first "
+             << number(*time) << ", graph 1 nohead dt 3 lw 2 lc rgb '" << joint_colours[joint] << "' back\n";
     }
   }
   const auto error_plot = [&]() {
     const std::string d = gnuplot_path(whole);
-    script << "plot " << d << " using 1:6 with lines lw 2 lc rgb '" << kSlaveColour
-           << "' title " << gnuplot_string("e_{s1} (" + sync_time_text(metrics.sync_time[0]) + ")")
-           << ", \\\n"
-           << "  " << d << " using 1:7 with lines lw 2 lc rgb '" << kSlaveLightColour
-           << "' title " << gnuplot_string("e_{s2} (" + sync_time_text(metrics.sync_time[1]) + ")")
-           << ", \\\n";
+    script << "plot " << d << " using 1:6 with lines lw 2 lc rgb '" << kSlaveColour << "' title "
+           << gnuplot_string("e_{s1} (" + sync_time_text(metrics.sync_time[0]) + ")") << ", \\\n"
+           << "  " << d << " using 1:7 with lines lw 2 lc rgb '" << kSlaveLightColour << "' title "
+           << gnuplot_string("e_{s2} (" + sync_time_text(metrics.sync_time[1]) + ")") << ", \\\n";
     for (int joint = 0; joint < 2; ++joint) {
       const std::string value = number(tolerance[joint]);
-      script << "  " << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint]
-             << "' title "
+      script << "  " << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint] << "' title "
              << gnuplot_string("±" + percent + " band, joint " + std::to_string(joint + 1) + " (±" +
-                       rounded(tolerance[joint]) + " rad)")
+                               rounded(tolerance[joint]) + " rad)")
              << ", \\\n"
-             << "  -" << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint]
-             << "' notitle" << (joint == 0 ? ", \\\n" : "\n");
+             << "  -" << value << " with lines dt 2 lw 1.5 lc rgb '" << joint_colours[joint] << "' notitle"
+             << (joint == 0 ? ", \\\n" : "\n");
     }
   };
   // One key for (c) and (d), inside (c) on the side away from the initial error, where the
@@ -676,8 +721,8 @@ std::string figure5_script(const Scenario& scenario, const SimulationResult& res
          << "set samples 2\n";  // the tolerance lines are constants
   error_plot();
   const double band = kToleranceZoomFactor * std::max(tolerance[0], tolerance[1]);
-  script << "set title "
-         << gnuplot_string("(d) e_{s1}, e_{s2} as in (c), zoom on the ±" + percent + " band") << "\n"
+  script << "set title " << gnuplot_string("(d) e_{s1}, e_{s2} as in (c), zoom on the ±" + percent + " band")
+         << "\n"
          << "unset key\n";
   if (std::isfinite(band) && band > 0.0) {
     script << "set yrange [" << number(-band) << ":" << number(band) << "]\n";
@@ -704,8 +749,8 @@ ProcessOutcome run_program(const std::string& program, const std::vector<std::st
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   const std::string log_name = log.empty() ? std::string("/dev/null") : log.string();
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_name.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_name.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::vector<std::string> argument_storage = {program};
   argument_storage.insert(argument_storage.end(), arguments.begin(), arguments.end());
@@ -727,9 +772,19 @@ ProcessOutcome run_program(const std::string& program, const std::vector<std::st
 
 void draw(const FigureOptions& options, const std::string& script, const std::string& figure_name,
           const std::filesystem::path& png, const std::filesystem::path& work) {
-  const std::filesystem::path script_path = work / (png.stem().string() + ".gp");
-  const std::filesystem::path log_path = work / (png.stem().string() + ".log");
+  const std::string stem = std::filesystem::path(figure_name).stem().string();
+  const std::filesystem::path script_path = work / (stem + ".gp");
+  const std::filesystem::path log_path = work / (stem + ".log");
   write_text_file(script_path, script);
+  // Creating the file first turns an unwritable directory into a plain message rather
+  // than gnuplot's.
+  {
+    std::ofstream probe(png, std::ios::binary);
+    if (!probe) {
+      throw FigureError("cannot write " + figure_name + " in " + png.parent_path().string() + ": " +
+                        std::strerror(errno));
+    }
+  }
   const ProcessOutcome outcome = run_program(options.gnuplot, {script_path.string()}, log_path);
   if (outcome.spawn_error == ENOENT) {
     throw FigureError("gnuplot not found (\"" + options.gnuplot + "\"): " + kGnuplotMissingHint);
@@ -740,9 +795,8 @@ void draw(const FigureOptions& options, const std::string& script, const std::st
   }
   const int status = outcome.wait_status;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFEXITED(status)
-                                ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                : "signal " + std::to_string(WTERMSIG(status));
+    const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                              : "signal " + std::to_string(WTERMSIG(status));
     std::string message = "gnuplot failed drawing " + figure_name + " (" + how + ")";
     const std::string log = read_log(log_path);
     if (!log.empty()) message += ":\n" + log;
@@ -754,46 +808,41 @@ void draw(const FigureOptions& options, const std::string& script, const std::st
   std::error_code error;
   const auto size = std::filesystem::file_size(png, error);
   if (error || size == 0) {
-    throw FigureError("gnuplot reported success but wrote no " + figure_name + " (" +
-                      png.string() + ")");
+    throw FigureError("gnuplot reported success but wrote no " + figure_name + " (" + png.string() + ")");
   }
 }
 
 }  // namespace
 
-std::vector<std::filesystem::path> write_figures(const Scenario& scenario,
-                                                 const SimulationResult& result,
+std::vector<std::filesystem::path> write_figures(const Scenario& scenario, const SimulationResult& result,
                                                  const std::filesystem::path& directory,
                                                  const FigureOptions& options) {
   if (result.rows.size() < 2) {
     throw FigureError("cannot draw figures of a run with fewer than two output rows");
   }
-  if (options.width < 100 || options.height < 100 || options.width > 20000 ||
-      options.height > 20000) {
-    throw FigureError("figure size " + std::to_string(options.width) + "x" +
-                      std::to_string(options.height) + " px: expected 100 to 20000 px each way");
+  if (options.width < 100 || options.height < 100 || options.width > 20000 || options.height > 20000) {
+    throw FigureError("figure size " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                      " px: expected 100 to 20000 px each way");
   }
-  if (options.gnuplot.empty()) throw FigureError("no gnuplot program given: " + std::string(kGnuplotMissingHint));
+  if (options.gnuplot.empty()) {
+    throw FigureError("no gnuplot program given: " + std::string(kGnuplotMissingHint));
+  }
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) {
-    throw FigureError("cannot create the figure directory " + directory.string() + ": " +
-                      error.message());
+    throw FigureError("cannot create the figure directory " + directory.string() + ": " + error.message());
   }
 
   const TemporaryDirectory work;
   PendingFigures pending;
-  using ScriptMaker = std::string (*)(const Scenario&, const SimulationResult&,
-                                      const FigureOptions&, const std::filesystem::path&,
-                                      const std::filesystem::path&);
+  using ScriptMaker = std::string (*)(const Scenario&, const SimulationResult&, const FigureOptions&,
+                                      const std::filesystem::path&, const std::filesystem::path&);
   const std::array<std::pair<const char*, ScriptMaker>, 3> figures = {
-      std::pair{"figure3_legs.png", &figure3_script},
-      std::pair{"figure4_joints.png", &figure4_script},
+      std::pair{"figure3_legs.png", &figure3_script}, std::pair{"figure4_joints.png", &figure4_script},
       std::pair{"figure5_torques.png", &figure5_script}};
   for (const auto& [name, make_script] : figures) {
     const std::filesystem::path png = pending.add(directory / name);
-    draw(options, make_script(scenario, result, options, png, work.path()), name, png,
-         work.path());
+    draw(options, make_script(scenario, result, options, png, work.path()), name, png, work.path());
   }
   return pending.commit_all();
 }
@@ -801,8 +850,7 @@ std::vector<std::filesystem::path> write_figures(const Scenario& scenario,
 bool gnuplot_available(const std::string& gnuplot) {
   if (gnuplot.empty()) return false;
   const ProcessOutcome outcome = run_program(gnuplot, {"-e", "set terminal pngcairo"}, {});
-  return outcome.spawn_error == 0 && WIFEXITED(outcome.wait_status) &&
-         WEXITSTATUS(outcome.wait_status) == 0;
+  return outcome.spawn_error == 0 && WIFEXITED(outcome.wait_status) && WEXITSTATUS(outcome.wait_status) == 0;
 }
 
 }  // namespace legsync

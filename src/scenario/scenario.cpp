@@ -30,12 +30,12 @@ void require_finite(const std::string& key, const Vector2& value) {
   }
 }
 
-void validate_controller(const std::string& leg, const LegSetup& setup,
-                         std::vector<std::string>& warnings) {
+void validate_controller(const std::string& leg, const LegSetup& setup, std::vector<std::string>& warnings) {
   const std::string prefix = leg + ".controller.";
   const SlidingModeParameters& c = setup.controller;
   for (int i = 0; i < 2; ++i) require_positive(prefix + "lambda[" + std::to_string(i) + "]", c.lambda[i]);
-  if (c.switching != Switching::sign) require_positive(prefix + "boundary_layer", c.boundary_layer);
+  // Checked also under `sign`, which ignores it: a value given is a value meant.
+  require_positive(prefix + "boundary_layer", c.boundary_layer);
   if (c.gain == GainType::constant) {
     for (int i = 0; i < 2; ++i) require_positive(prefix + "k[" + std::to_string(i) + "]", c.k[i]);
   }
@@ -59,9 +59,7 @@ void validate_controller(const std::string& leg, const LegSetup& setup,
 
 double Scenario::period() const noexcept { return sync.period ? *sync.period : trajectory.period(); }
 
-double Scenario::delay() const noexcept {
-  return sync.mode == SyncMode::anti_phase ? 0.5 * period() : 0.0;
-}
+double Scenario::delay() const noexcept { return sync.mode == SyncMode::anti_phase ? 0.5 * period() : 0.0; }
 
 std::vector<std::string> validate(const Scenario& scenario) {
   std::vector<std::string> warnings = validate_settings(scenario);
@@ -78,20 +76,24 @@ std::vector<std::string> validate_settings(const Scenario& scenario) {
   constexpr double kMaxRows = 5e7;
   require(sim.duration / sim.output_dt <= kMaxRows, "simulation.output_dt", sim.output_dt,
           "at most " + number(kMaxRows) + " rows over the duration (" + number(sim.duration) + " s)");
-  if (sim.integrator == IntegratorKind::dopri5) {
-    if (!sim.rtol) throw ScenarioError("simulation.rtol", "required for integrator \"dopri5\"");
-    if (!sim.atol) throw ScenarioError("simulation.atol", "required for integrator \"dopri5\"");
+  // Every key that is present is range-checked, also one the chosen integrator ignores.
+  if (sim.rtol) {
     // ode45 raises a smaller rtol to 100 eps: below it the error test is rounding.
     require(std::isfinite(*sim.rtol) && *sim.rtol >= 100.0 * std::numeric_limits<double>::epsilon(),
             "simulation.rtol", *sim.rtol, "a finite number >= 2.2e-14 (100 machine epsilons)");
-    require_positive("simulation.atol", *sim.atol);
-    if (sim.max_step) require_positive("simulation.max_step", *sim.max_step);
+  }
+  if (sim.atol) require_positive("simulation.atol", *sim.atol);
+  if (sim.max_step) require_positive("simulation.max_step", *sim.max_step);
+  if (sim.step) require_positive("simulation.step", *sim.step);
+  if (sim.integrator == IntegratorKind::dopri5) {
+    if (!sim.rtol) throw ScenarioError("simulation.rtol", "required for integrator \"dopri5\"");
+    if (!sim.atol) throw ScenarioError("simulation.atol", "required for integrator \"dopri5\"");
     if (sim.step) warnings.push_back("simulation.step is ignored by the adaptive integrator \"dopri5\"");
   } else {
     if (!sim.step) throw ScenarioError("simulation.step", "required for integrator \"rk4\"");
-    require_positive("simulation.step", *sim.step);
     if (sim.rtol || sim.atol || sim.max_step) {
-      warnings.push_back("simulation.rtol, atol and max_step are ignored by the fixed-step integrator \"rk4\"");
+      warnings.push_back(
+          "simulation.rtol, atol and max_step are ignored by the fixed-step integrator \"rk4\"");
     }
   }
 
@@ -104,8 +106,8 @@ std::vector<std::string> validate_settings(const Scenario& scenario) {
 
   if (scenario.sync.period) require_positive("sync.period", *scenario.sync.period);
   if (scenario.sync.mode == SyncMode::anti_phase && !scenario.sync.period && path.omega == 0.0) {
-    throw ScenarioError("sync.period",
-                        "required for mode \"anti-phase\" when trajectory.omega = 0 (the path has no period)");
+    throw ScenarioError(
+        "sync.period", "required for mode \"anti-phase\" when trajectory.omega = 0 (the path has no period)");
   }
   if (scenario.sync.mode == SyncMode::phase && scenario.sync.period) {
     warnings.push_back("sync.period is ignored in mode \"phase\"");
@@ -125,22 +127,27 @@ CircleTrajectory make_trajectory(const Scenario& scenario) {
     // PathError's message starts with "trajectory: "; keep it as the key.
     const std::string message = error.what();
     const std::string prefix = "trajectory: ";
-    throw ScenarioError("trajectory", message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
+    throw ScenarioError("trajectory",
+                        message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
   }
 }
 
 std::string_view to_string(IntegratorKind kind) noexcept {
   switch (kind) {
-    case IntegratorKind::dopri5: return "dopri5";
-    case IntegratorKind::rk4: return "rk4";
+    case IntegratorKind::dopri5:
+      return "dopri5";
+    case IntegratorKind::rk4:
+      return "rk4";
   }
   return "?";
 }
 
 std::string_view to_string(SyncMode mode) noexcept {
   switch (mode) {
-    case SyncMode::phase: return "phase";
-    case SyncMode::anti_phase: return "anti-phase";
+    case SyncMode::phase:
+      return "phase";
+    case SyncMode::anti_phase:
+      return "anti-phase";
   }
   return "?";
 }

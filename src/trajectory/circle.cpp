@@ -1,12 +1,11 @@
 #include "legsync/trajectory/circle.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
-
-#include <Eigen/LU>
 
 namespace legsync {
 
@@ -20,8 +19,7 @@ void CirclePath::foot(double t, Vector2& x, Vector2& dx, Vector2& ddx) const noe
 }
 
 double CirclePath::period() const noexcept {
-  return omega == 0.0 ? std::numeric_limits<double>::infinity()
-                      : 2.0 * std::numbers::pi / std::abs(omega);
+  return omega == 0.0 ? std::numeric_limits<double>::infinity() : 2.0 * std::numbers::pi / std::abs(omega);
 }
 
 CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration,
@@ -30,7 +28,8 @@ CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, 
   // Sample finely enough that q1 moves far less than pi between samples (the unwrapping
   // relies on it) and at least as finely as the caller asks.
   double spacing = check_spacing;
-  if (path.omega != 0.0) spacing = std::min(spacing, 2.0 * std::numbers::pi / (std::abs(path.omega) * 2000.0));
+  if (path.omega != 0.0)
+    spacing = std::min(spacing, 2.0 * std::numbers::pi / (std::abs(path.omega) * 2000.0));
   spacing = std::max(spacing, duration / 1e7);
   const auto intervals = static_cast<std::size_t>(std::ceil(duration / spacing));
   sample_spacing_ = intervals == 0 ? duration : duration / static_cast<double>(intervals);
@@ -45,8 +44,8 @@ CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, 
       message.precision(6);
       message << "trajectory: the foot path ";
       if (ik.status == InverseKinematicsStatus::unreachable) {
-        message << "is out of the master leg's reach at t = " << t << " s, point (x, y) = (" << x[0]
-                << ", " << x[1] << ") m: its distance from the hip, " << x.norm()
+        message << "is out of the master leg's reach at t = " << t << " s, point (x, y) = (" << x[0] << ", "
+                << x[1] << ") m: its distance from the hip, " << x.norm()
                 << " m, is outside [|l1 - l2|, l1 + l2] = [" << std::abs(leg_.l1() - leg_.l2()) << ", "
                 << leg_.l1() + leg_.l2() << "] m";
       } else {
@@ -72,8 +71,8 @@ DesiredState CircleTrajectory::evaluate(double t) const noexcept {
   path_.foot(t, state.foot, dx, ddx);
   const InverseKinematicsResult ik = inverse_kinematics(leg_, state.foot, path_.knee, 0.0);
   // The constructor has checked every sample: between samples ik stays valid.
-  const double index = std::clamp(std::round(t / sample_spacing_), 0.0,
-                                   static_cast<double>(unwrapped_q1_.size() - 1));
+  const double index =
+      std::clamp(std::round(t / sample_spacing_), 0.0, static_cast<double>(unwrapped_q1_.size() - 1));
   const double nearest = unwrapped_q1_[static_cast<std::size_t>(index)];
   Vector2 q = ik.q;
   q[0] += 2.0 * std::numbers::pi * std::round((nearest - q[0]) / (2.0 * std::numbers::pi));

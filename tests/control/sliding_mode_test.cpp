@@ -65,8 +65,10 @@ TEST(SlidingMode, RegressorGainGuaranteesTheReachingCondition) {
       const Vector2 ddq_r = ref.ddq + params.lambda.cwiseProduct(ref.dq - dq);
       const Vector2 dsigma = ddq_r - ddq;  // sigma = dq_r - dq
       const double h = 1e-7;
-      const Matrix2 dH = (inertia(leg, JointTrig(q + h * dq)) - inertia(leg, JointTrig(q - h * dq))) / (2 * h);
-      const double dV = out.sigma.dot(inertia(leg, JointTrig(q)) * dsigma) + 0.5 * out.sigma.dot(dH * out.sigma);
+      const Matrix2 dH =
+          (inertia(leg, JointTrig(q + h * dq)) - inertia(leg, JointTrig(q - h * dq))) / (2 * h);
+      const double dV =
+          out.sigma.dot(inertia(leg, JointTrig(q)) * dsigma) + 0.5 * out.sigma.dot(dH * out.sigma);
       EXPECT_LE(dV, -params.xi * out.sigma.cwiseAbs().sum() + 1e-6 * (1.0 + out.tau.norm()));
     }
   }

@@ -4,6 +4,8 @@
 // mutation to its TOML text and checks that parse_scenario refuses it with a ScenarioError
 // whose key() is the key at fault and whose what() ("key: message") says what was expected.
 // Starting from a valid file means each case fails for exactly one reason.
+#include "legsync/io/scenario_reader.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -20,7 +22,6 @@
 #include <string_view>
 #include <vector>
 
-#include "legsync/io/scenario_reader.hpp"
 #include "legsync/scenario/scenario.hpp"
 
 namespace legsync {
@@ -146,9 +147,8 @@ std::string base_form_table(const std::string& leg, const BaseLegParameters& b) 
   std::ostringstream out;
   out.precision(17);
   out << "[" << leg << ".leg]\n"
-      << "alpha = " << b.alpha << "\nbeta = " << b.beta << "\nepsilon = " << b.epsilon
-      << "\neta = " << b.eta << "\nrho1 = " << b.rho1 << "\nrho2 = " << b.rho2 << "\nl1 = " << b.l1
-      << "\nl2 = " << b.l2 << "\n";
+      << "alpha = " << b.alpha << "\nbeta = " << b.beta << "\nepsilon = " << b.epsilon << "\neta = " << b.eta
+      << "\nrho1 = " << b.rho1 << "\nrho2 = " << b.rho2 << "\nl1 = " << b.l1 << "\nl2 = " << b.l2 << "\n";
   return out.str();
 }
 
@@ -163,7 +163,8 @@ void use_base_form(TomlText& text, const std::string& leg) {
 void use_regressor_gain(TomlText& text, const std::string& leg) {
   const std::string table = leg + ".controller";
   text.set(table, "gain", "\"regressor\"").remove(table, "k");
-  text.add(table, leg == "master" ? "pbar = [7.2333, 3.9, 3.5, 0.5]" : "pbar = [14.5471, 7.2108, 6.7775, 0.5]");
+  text.add(table,
+           leg == "master" ? "pbar = [7.2333, 3.9, 3.5, 0.5]" : "pbar = [14.5471, 7.2108, 6.7775, 0.5]");
   text.add(table, "xi = 0.1");
 }
 
@@ -242,12 +243,13 @@ std::vector<Refusal> unknown_keys() {
       {"Metrics", add("metrics", "tolerance = 0.01"), "metrics.tolerance", word},
   };
   for (const std::string leg : kLegs) {
-    cases.push_back({camel(leg) + "Table", append("[" + leg + ".sensor]\nnoise = 0.1"), leg + ".sensor", word});
+    cases.push_back(
+        {camel(leg) + "Table", append("[" + leg + ".sensor]\nnoise = 0.1"), leg + ".sensor", word});
     cases.push_back({camel(leg) + "Leg", add(leg + ".leg", "m2 = 1.0"), leg + ".leg.m2", word});
-    cases.push_back({camel(leg) + "Controller", add(leg + ".controller", "kd = 1.0"), leg + ".controller.kd",
-                     word});
-    cases.push_back({camel(leg) + "Initial", add(leg + ".initial", "ddq = [0.0, 0.0]"), leg + ".initial.ddq",
-                     word});
+    cases.push_back(
+        {camel(leg) + "Controller", add(leg + ".controller", "kd = 1.0"), leg + ".controller.kd", word});
+    cases.push_back(
+        {camel(leg) + "Initial", add(leg + ".initial", "ddq = [0.0, 0.0]"), leg + ".initial.ddq", word});
   }
   return cases;
 }
@@ -277,21 +279,22 @@ std::vector<Refusal> missing_keys() {
       cases.push_back({L + "Controller" + camel(key), remove(c, key), c + "." + key, word});
     }
     cases.push_back({L + "ControllerBoundaryLayerForTanh",
-                     then({set(c, "switching", "\"tanh\""), remove(c, "boundary_layer")}), c + ".boundary_layer",
-                     word});
+                     then({set(c, "switching", "\"tanh\""), remove(c, "boundary_layer")}),
+                     c + ".boundary_layer", word});
     cases.push_back({L + "ControllerPbarForRegressor", then({regressor_gain(leg), remove(c, "pbar")}),
                      c + ".pbar", word});
-    cases.push_back({L + "ControllerXiForRegressor", then({regressor_gain(leg), remove(c, "xi")}), c + ".xi",
-                     word});
+    cases.push_back(
+        {L + "ControllerXiForRegressor", then({regressor_gain(leg), remove(c, "xi")}), c + ".xi", word});
     // Giving one bound with a constant gain asks for the other too (check designs gains from both).
     cases.push_back({L + "ControllerXiWithPbar", add(c, "pbar = [20.0, 10.0, 10.0, 1.0]"), c + ".xi", word});
     for (const std::string key : {"q", "dq"}) {
-      cases.push_back({L + "Initial" + camel(key), remove(leg + ".initial", key), leg + ".initial." + key, word});
+      cases.push_back(
+          {L + "Initial" + camel(key), remove(leg + ".initial", key), leg + ".initial." + key, word});
     }
     // Whole tables.
     for (const std::string table : {"leg", "controller", "initial"}) {
-      cases.push_back({L + camel(table) + "Table", remove_table(leg + "." + table), leg + "." + table,
-                       "missing"});
+      cases.push_back(
+          {L + camel(table) + "Table", remove_table(leg + "." + table), leg + "." + table, "missing"});
     }
     cases.push_back({L + "AllTables",
                      then({remove_table(leg + ".leg"), remove_table(leg + ".controller"),
@@ -313,7 +316,8 @@ std::vector<Refusal> wrong_types() {
       {"ArrayForNumber", set("trajectory", "radius", "[0.4]"), "trajectory.radius", "got an array"},
       {"BooleanForNumber", set("trajectory", "knee", "true"), "trajectory.knee", "got a boolean"},
       {"StringForKnee", set("trajectory", "knee", "\"1\""), "trajectory.knee", "got a string"},
-      {"NumberForIntegrator", set("simulation", "integrator", "4"), "simulation.integrator", "got an integer"},
+      {"NumberForIntegrator", set("simulation", "integrator", "4"), "simulation.integrator",
+       "got an integer"},
       {"NumberForName", set("", "name", "42"), "name", "expected a string"},
       {"NumberForMode", set("sync", "mode", "1.0"), "sync.mode", "got a number"},
       {"BooleanForSwitching", set("master.controller", "switching", "true"), "master.controller.switching",
@@ -337,7 +341,7 @@ std::vector<Refusal> wrong_types() {
        "got a string"},
       {"NumberForTable", then({remove_table("simulation"), add("", "simulation = 15.0")}), "simulation",
        "expected a table"},
-      {"NumberForLegTable", then({remove_table("metrics"), add("", "metrics = 0.01")}), "metrics",
+      {"NumberForOptionalTable", then({remove_table("metrics"), add("", "metrics = 0.01")}), "metrics",
        "expected a table"},
   };
 }
@@ -405,12 +409,13 @@ std::vector<Refusal> out_of_range() {
       {"KneeTwo", set("trajectory", "knee", "2"), "trajectory.knee", "1 or -1"},
       {"KneeMinusTwo", set("trajectory", "knee", "-2"), "trajectory.knee", "1 or -1"},
       {"KneeFraction", set("trajectory", "knee", "0.5"), "trajectory.knee", "1 or -1"},
-      {"PeriodZero", then({set("sync", "mode", "\"anti-phase\""), add("sync", "period = 0.0")}), "sync.period",
-       positive},
+      {"PeriodZero", then({set("sync", "mode", "\"anti-phase\""), add("sync", "period = 0.0")}),
+       "sync.period", positive},
       {"PeriodNegative", then({set("sync", "mode", "\"anti-phase\""), add("sync", "period = -10.0")}),
        "sync.period", positive},
       {"SyncToleranceZero", set("metrics", "sync_tolerance", "0.0"), "metrics.sync_tolerance", positive},
-      {"SyncToleranceNegative", set("metrics", "sync_tolerance", "-0.01"), "metrics.sync_tolerance", positive},
+      {"SyncToleranceNegative", set("metrics", "sync_tolerance", "-0.01"), "metrics.sync_tolerance",
+       positive},
       {"LambdaFirstZero", set("master.controller", "lambda", "[0.0, 5.0]"), "master.controller.lambda[0]",
        positive},
       {"LambdaSecondNegative", set("slave.controller", "lambda", "[5.0, -5.0]"), "slave.controller.lambda[1]",
@@ -418,11 +423,14 @@ std::vector<Refusal> out_of_range() {
       {"BoundaryLayerZero", set("master.controller", "boundary_layer", "0.0"),
        "master.controller.boundary_layer", positive},
       {"BoundaryLayerNegativeTanh",
-       then({set("slave.controller", "switching", "\"tanh\""), set("slave.controller", "boundary_layer", "-0.05")}),
+       then({set("slave.controller", "switching", "\"tanh\""),
+             set("slave.controller", "boundary_layer", "-0.05")}),
        "slave.controller.boundary_layer", positive},
       {"KFirstZero", set("slave.controller", "k", "[0.0, 150.44]"), "slave.controller.k[0]", positive},
-      {"KSecondNegative", set("master.controller", "k", "[127.25, -42.67]"), "master.controller.k[1]", positive},
-      {"PbarNegative", then({regressor_gain("master"), set("master.controller", "pbar", "[-1.0, 3.9, 3.5, 0.5]")}),
+      {"KSecondNegative", set("master.controller", "k", "[127.25, -42.67]"), "master.controller.k[1]",
+       positive},
+      {"PbarNegative",
+       then({regressor_gain("master"), set("master.controller", "pbar", "[-1.0, 3.9, 3.5, 0.5]")}),
        "master.controller.pbar[0]", non_negative},
       {"PbarLastNegative",
        then({regressor_gain("slave"), set("slave.controller", "pbar", "[14.5, 7.2, 6.8, -0.5]")}),
@@ -444,11 +452,17 @@ std::vector<Refusal> out_of_range() {
       {"PhysicalHSingular",
        then({set("master.leg", "m1", "0.0"), set("master.leg", "I1", "0.0"), set("master.leg", "Ie", "0.0")}),
        "master.leg", "positive definite"},
-      {"BaseLengthZero", then({base_form("master"), set("master.leg", "l2", "0.0")}), "master.leg.l2", "length"},
+      // Massless shank without inertia (me = 0 and Ie = 0, each allowed alone): beta = 0, H
+      // singular. The leg is given in physical form, so the key is the leg, not a base key
+      // ("beta") the file does not have.
+      {"PhysicalShankWithoutInertia", then({set("master.leg", "me", "0.0"), set("master.leg", "Ie", "0.0")}),
+       "master.leg", "beta"},
+      {"BaseLengthZero", then({base_form("master"), set("master.leg", "l2", "0.0")}), "master.leg.l2",
+       "length"},
       {"BaseBetaZero", then({base_form("slave"), set("slave.leg", "beta", "0.0")}), "slave.leg.beta", "> 0"},
       // alpha = beta: alpha beta - beta^2 - epsilon^2 = -epsilon^2 < 0.
-      {"BaseHNotPositiveDefinite", then({base_form("master"), set("master.leg", "alpha", "3.4")}), "master.leg",
-       "positive definite"},
+      {"BaseHNotPositiveDefinite", then({base_form("master"), set("master.leg", "alpha", "3.4")}),
+       "master.leg", "positive definite"},
   };
 }
 
@@ -476,11 +490,32 @@ std::vector<Refusal> mixed_leg_forms() {
   };
 }
 
+// SCENARIO.md gives each key a range regardless of the integrator or switching chosen: a
+// key that is ignored for the chosen one (and draws a warning) is still refused out of range,
+// since an out-of-range value is a mistake whichever way the file is read.
+std::vector<Refusal> ignored_but_out_of_range() {
+  const std::string positive = "> 0";
+  return {
+      {"StepNegativeWithDopri5", add("simulation", "step = -0.001"), "simulation.step", positive},
+      {"RtolNegativeWithRk4",
+       then({rk4(), add("simulation", "step = 0.001"), set("simulation", "rtol", "-1e-3")}),
+       "simulation.rtol", ">"},
+      {"MaxStepZeroWithRk4",
+       then({rk4(), add("simulation", "step = 0.001"), set("simulation", "max_step", "0.0")}),
+       "simulation.max_step", positive},
+      {"BoundaryLayerNegativeWithSign",
+       then({set("master.controller", "switching", "\"sign\""),
+             set("master.controller", "boundary_layer", "-0.05")}),
+       "master.controller.boundary_layer", positive},
+  };
+}
+
 std::vector<Refusal> other_rules() {
   return {
       // Anti-phase needs a period: a circle with omega = 0 has none.
-      {"AntiPhaseWithoutPeriod", then({set("sync", "mode", "\"anti-phase\""), set("trajectory", "omega", "0.0")}),
-       "sync.period", "required"},
+      {"AntiPhaseWithoutPeriod",
+       then({set("sync", "mode", "\"anti-phase\""), set("trajectory", "omega", "0.0")}), "sync.period",
+       "required"},
   };
 }
 
@@ -509,6 +544,8 @@ INSTANTIATE_TEST_SUITE_P(OutOfRange, ScenarioRefusalTest, ::testing::ValuesIn(ou
 INSTANTIATE_TEST_SUITE_P(NotInList, ScenarioRefusalTest, ::testing::ValuesIn(enum_values()), refusal_name);
 INSTANTIATE_TEST_SUITE_P(BothLegForms, ScenarioRefusalTest, ::testing::ValuesIn(mixed_leg_forms()),
                          refusal_name);
+INSTANTIATE_TEST_SUITE_P(IgnoredButOutOfRange, ScenarioRefusalTest,
+                         ::testing::ValuesIn(ignored_but_out_of_range()), refusal_name);
 INSTANTIATE_TEST_SUITE_P(Rule, ScenarioRefusalTest, ::testing::ValuesIn(other_rules()), refusal_name);
 
 // ---------------------------------------------------------------------------------------
@@ -521,7 +558,8 @@ struct PathFailure {
 
 /// The time and point in a path refusal: "... t = T s, point (x, y) = (X, Y) m ...".
 std::optional<PathFailure> parse_path_failure(const std::string& message) {
-  static const std::regex pattern(R"(t = ([-+0-9.eE]+) s, point \(x, y\) = \(([-+0-9.eE]+), ([-+0-9.eE]+)\))");
+  static const std::regex pattern(
+      R"(t = ([-+0-9.eE]+) s, point \(x, y\) = \(([-+0-9.eE]+), ([-+0-9.eE]+)\))");
   std::smatch match;
   if (!std::regex_search(message, match, pattern)) return std::nullopt;
   return PathFailure{std::stod(match[1]), {std::stod(match[2]), std::stod(match[3])}};
@@ -571,8 +609,9 @@ TEST(ScenarioPathTest, PathLeavingTheReachMidwayNamesTheFirstTimeOutside) {
   // Center (1, -1), radius 0.8, phase 0: it starts 1.02 m from the hip, inside the reach,
   // and is farthest (2.21 m) at omega t = 3 pi / 4, t = 3.75 s; it leaves the 2 m reach before.
   TomlText text = paper_text();
-  text.set("trajectory", "center", "[1.0, -1.0]").set("trajectory", "radius", "0.8").set("trajectory", "phase",
-                                                                                           "0.0");
+  text.set("trajectory", "center", "[1.0, -1.0]")
+      .set("trajectory", "radius", "0.8")
+      .set("trajectory", "phase", "0.0");
   const Vector2 center(1.0, -1.0);
   const auto failure = path_refusal(text, "reach");
   ASSERT_TRUE(failure);
@@ -688,7 +727,8 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 }
 
 TEST(ScenarioFileTest, MissingFileIsRefusedNamingIt) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "legsync-no-such-dir" / "none.toml";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "legsync-no-such-dir" / "none.toml";
   try {
     (void)read_scenario_file(path);
     FAIL() << "read a file that does not exist";
@@ -699,8 +739,16 @@ TEST(ScenarioFileTest, MissingFileIsRefusedNamingIt) {
 }
 
 TEST(ScenarioFileTest, DirectoryIsNotAScenarioFile) {
+  // A folder given for the file must be reported as such, not read as an empty scenario
+  // ("missing required table [simulation]" would send the user looking in the wrong place).
   TemporaryDirectory dir;
-  EXPECT_THROW((void)read_scenario_file(dir.path()), ScenarioError);
+  try {
+    (void)read_scenario_file(dir.path());
+    FAIL() << "read a directory as a scenario";
+  } catch (const ScenarioError& error) {
+    EXPECT_EQ(error.key(), "") << error.what();
+    EXPECT_TRUE(Contains(error.what(), dir.path().string()));
+  }
 }
 
 TEST(ScenarioFileTest, ErrorsInAFileNameTheFile) {
@@ -713,7 +761,8 @@ TEST(ScenarioFileTest, ErrorsInAFileNameTheFile) {
     (void)read_scenario_file(file);
     FAIL() << "accepted invalid TOML";
   } catch (const ScenarioError& error) {
-    EXPECT_TRUE(Contains(error.what(), file.string() + ":" + std::to_string(text.line_of("simulation", "duration"))));
+    EXPECT_TRUE(
+        Contains(error.what(), file.string() + ":" + std::to_string(text.line_of("simulation", "duration"))));
   }
 }
 

@@ -2,12 +2,11 @@
 #include "legsync/io/timeseries_csv.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <limits>
 #include <random>
-
-#include <unistd.h>
 
 #include "legsync/io/csv_table.hpp"
 
@@ -36,7 +35,8 @@ TEST(TimeseriesCsv, DoublesRoundTripExactly) {
   rows[3].qm[0] = std::numeric_limits<double>::denorm_min();
   rows[4].qm[0] = std::numeric_limits<double>::max();
   rows[5].qm[0] = -0.0;
-  const auto path = std::filesystem::temp_directory_path() / ("legsync-csv-test-" + std::to_string(::getpid()) + ".csv");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("legsync-csv-test-" + std::to_string(::getpid()) + ".csv");
   write_timeseries_csv(path, rows);
   const CsvTable table = read_csv_table(path);
   std::filesystem::remove(path);

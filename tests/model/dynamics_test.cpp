@@ -76,7 +76,8 @@ TEST_F(RandomStates, RegressorIdentityHoldsToRounding) {
       const Vector2 q = test::random_vector(rng, 4.0), dq = test::random_vector(rng, 5.0);
       const Vector2 dq_r = test::random_vector(rng, 5.0), ddq_r = test::random_vector(rng, 20.0);
       const JointTrig trig(q);
-      const Vector2 lhs = inertia(model, trig) * ddq_r + coriolis(model, trig, dq) * dq_r + gravity(model, trig);
+      const Vector2 lhs =
+          inertia(model, trig) * ddq_r + coriolis(model, trig, dq) * dq_r + gravity(model, trig);
       const Regressor r = regressor(model, trig, dq, dq_r, ddq_r);
       const Vector2 rhs = r.Y * model.p() + r.w;
       EXPECT_NEAR((lhs - rhs).norm(), 0.0, 1e-12 * (1.0 + lhs.norm()));

@@ -4,9 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
-
 #include <Eigen/LU>
+#include <numbers>
 
 #include "../common/legs.hpp"
 
@@ -45,7 +44,8 @@ TEST(Kinematics, UnreachableAndSingularPointsAreRefused) {
   const LegModel master = LegModel::from_physical(test::paper_master());  // l1 = l2 = 1
   EXPECT_EQ(inverse_kinematics(master, Vector2(0.0, -2.5), 1).status, InverseKinematicsStatus::unreachable);
   EXPECT_EQ(inverse_kinematics(master, Vector2(2.0, 0.0), 1).status, InverseKinematicsStatus::singular);
-  EXPECT_EQ(inverse_kinematics(master, Vector2(0.0, -1.99999999), 1).status, InverseKinematicsStatus::singular);
+  EXPECT_EQ(inverse_kinematics(master, Vector2(0.0, -1.99999999), 1).status,
+            InverseKinematicsStatus::singular);
   // Folded knee: the foot at the hip when l1 = l2.
   EXPECT_EQ(inverse_kinematics(master, Vector2(0.0, 0.0), -1).status, InverseKinematicsStatus::singular);
   EXPECT_EQ(inverse_kinematics(master, Vector2(0.0, -1.9), 1).status, InverseKinematicsStatus::ok);
@@ -61,13 +61,15 @@ TEST(Kinematics, JacobianAndItsDerivativeMatchFiniteDifferences) {
       Matrix2 numeric;
       for (int i = 0; i < 2; ++i) {
         const Vector2 step = Vector2::Unit(i) * h;
-        numeric.col(i) = (forward_kinematics(model, q + step) - forward_kinematics(model, q - step)) / (2.0 * h);
+        numeric.col(i) =
+            (forward_kinematics(model, q + step) - forward_kinematics(model, q - step)) / (2.0 * h);
       }
       EXPECT_NEAR((numeric - jacobian(model, JointTrig(q))).norm(), 0.0, 1e-8);
       const Matrix2 dJ_numeric =
           (jacobian(model, JointTrig(q + h * dq)) - jacobian(model, JointTrig(q - h * dq))) / (2.0 * h);
       EXPECT_NEAR((dJ_numeric - jacobian_derivative(model, JointTrig(q), dq)).norm(), 0.0, 1e-7);
-      EXPECT_NEAR(jacobian(model, JointTrig(q)).determinant(), model.l1() * model.l2() * std::sin(q[1]), 1e-12);
+      EXPECT_NEAR(jacobian(model, JointTrig(q)).determinant(), model.l1() * model.l2() * std::sin(q[1]),
+                  1e-12);
     }
   }
 }

@@ -77,9 +77,8 @@ std::string leg_mjcf(const PhysicalLegParameters& leg, ComSide side) {
       << "</option>"
       << "<worldbody>"
       << "<body name=\"thigh\">"
-      << "<joint name=\"hip\" type=\"hinge\" axis=\"0 0 1\"/>"
-      << inertial(leg.lc1, 0.0, leg.m1, leg.I1) << "<body name=\"shank\" pos=\"" << leg.l1
-      << " 0 0\">"
+      << "<joint name=\"hip\" type=\"hinge\" axis=\"0 0 1\"/>" << inertial(leg.lc1, 0.0, leg.m1, leg.I1)
+      << "<body name=\"shank\" pos=\"" << leg.l1 << " 0 0\">"
       << "<joint name=\"knee\" type=\"hinge\" axis=\"0 0 1\"/>"
       << inertial(leg.lce * std::cos(com_angle), leg.lce * std::sin(com_angle), leg.me, leg.Ie)
       << "</body></body></worldbody></mujoco>";
@@ -214,8 +213,8 @@ struct Disagreement {
 };
 
 std::ostream& operator<<(std::ostream& out, const Disagreement& d) {
-  return out << "inverse dynamics " << d.inverse_dynamics << ", inertia " << d.inertia << ", bias "
-             << d.bias << ", gravity " << d.gravity << ", forward dynamics " << d.forward_dynamics;
+  return out << "inverse dynamics " << d.inverse_dynamics << ", inertia " << d.inertia << ", bias " << d.bias
+             << ", gravity " << d.gravity << ", forward dynamics " << d.forward_dynamics;
 }
 
 /// Compares legsync with MuJoCo at `states` random states drawn from `rng`. Joint angles cover
@@ -232,11 +231,10 @@ Disagreement compare(const LegModel& ours, MujocoLeg& engine, std::mt19937& rng,
     Disagreement here;
     here.inverse_dynamics = relative_error(theirs.tau, inverse_dynamics(ours, q, dq, ddq));
     here.inertia = relative_error(theirs.H, inertia(ours, trig));
-    here.bias = relative_error(
-        theirs.bias, Vector2(coriolis(ours, trig, dq) * dq + legsync::gravity(ours, trig)));
+    here.bias =
+        relative_error(theirs.bias, Vector2(coriolis(ours, trig, dq) * dq + legsync::gravity(ours, trig)));
     here.gravity = relative_error(engine.gravity(q), legsync::gravity(ours, trig));
-    here.forward_dynamics =
-        relative_error(engine.forward(q, dq, tau), forward_dynamics(ours, q, dq, tau));
+    here.forward_dynamics = relative_error(engine.forward(q, dq, tau), forward_dynamics(ours, q, dq, tau));
     worst.include(here);
   }
   return worst;
@@ -279,8 +277,7 @@ TEST(MujocoLegTest, CompiledModelIsTheLegAsWritten) {
   const double expected[2][5] = {
       // mass, COM x, COM y, Izz, and Ixx = Iyy of the lamina, in the body frame
       {leg.m1, leg.lc1, 0.0, leg.I1, leg.I1 / 2.0},
-      {leg.me, leg.lce * std::cos(leg.delta_e), -leg.lce * std::sin(leg.delta_e), leg.Ie,
-       leg.Ie / 2.0}};
+      {leg.me, leg.lce * std::cos(leg.delta_e), -leg.lce * std::sin(leg.delta_e), leg.Ie, leg.Ie / 2.0}};
   for (int b = 1; b <= 2; ++b) {
     const double* e = expected[b - 1];
     EXPECT_DOUBLE_EQ(m.body_mass[b], e[0]) << "body " << b;
@@ -304,13 +301,11 @@ TEST(MujocoLegTest, ReproducesModelMdHandValues) {
   const Vector2 dq(0.7, -1.3);
   const Vector2 ddq(2.5, -1.5);
   MujocoLeg tilted(master_leg(0.3), ComSide::kClockwise);
-  EXPECT_LE(
-      relative_error(tilted.inverse(q, dq, ddq).tau, Vector2(57.3507485012575, 34.7096686945051)),
-      kTolerance);
+  EXPECT_LE(relative_error(tilted.inverse(q, dq, ddq).tau, Vector2(57.3507485012575, 34.7096686945051)),
+            kTolerance);
   MujocoLeg straight(master_leg(0.0), ComSide::kClockwise);
-  EXPECT_LE(
-      relative_error(straight.inverse(q, dq, ddq).tau, Vector2(59.1228418698532, 37.329118194149)),
-      kTolerance);
+  EXPECT_LE(relative_error(straight.inverse(q, dq, ddq).tau, Vector2(59.1228418698532, 37.329118194149)),
+            kTolerance);
 }
 
 TEST(MujocoLegTest, DynamicsAgreeWithMujoco) {

@@ -101,7 +101,8 @@ TEST(DormandPrince, EmbeddedWeightsAreFourthOrderButNotFifth) {
   const Tableau t = tableau();
   for (const auto& [value, expected] : order_conditions(t.bhat, t, 4)) EXPECT_NEAR(value, expected, 1e-14);
   double worst = 0.0;
-  for (const auto& [value, expected] : order_conditions(t.bhat, t, 5)) worst = std::max(worst, std::abs(value - expected));
+  for (const auto& [value, expected] : order_conditions(t.bhat, t, 5))
+    worst = std::max(worst, std::abs(value - expected));
   EXPECT_GT(worst, 1e-4);  // the error estimate needs bhat to differ at order 5
 }
 

@@ -31,7 +31,8 @@ TEST(Energy, ConservedWithoutTorqueOverALongRun) {
     x << test::random_vector(rng, 2.0), test::random_vector(rng, 3.0);
     const double e0 = energy(leg, x);
     // Energy scale for a relative measure: the swing of the potential.
-    const double scale = std::abs(e0) + leg.base().rho2 * (std::abs(leg.gravity_moment()) + leg.p().segment<2>(2).norm());
+    const double scale =
+        std::abs(e0) + leg.base().rho2 * (std::abs(leg.gravity_moment()) + leg.p().segment<2>(2).norm());
     AdaptiveOptions options;
     options.rtol = 1e-11;
     options.atol = 1e-11;

@@ -5,9 +5,8 @@
 // to within one output step.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
@@ -35,12 +34,18 @@ void compare_with_reference(const std::string& name) {
     double (*ours)(const OutputRow&);
   };
   const Column columns[] = {
-      {"qm1", [](const OutputRow& r) { return r.qm[0]; }},   {"qm2", [](const OutputRow& r) { return r.qm[1]; }},
-      {"dqm1", [](const OutputRow& r) { return r.dqm[0]; }}, {"dqm2", [](const OutputRow& r) { return r.dqm[1]; }},
-      {"qs1", [](const OutputRow& r) { return r.qs[0]; }},   {"qs2", [](const OutputRow& r) { return r.qs[1]; }},
-      {"dqs1", [](const OutputRow& r) { return r.dqs[0]; }}, {"dqs2", [](const OutputRow& r) { return r.dqs[1]; }},
-      {"qrs1", [](const OutputRow& r) { return r.qrs[0]; }}, {"qrs2", [](const OutputRow& r) { return r.qrs[1]; }},
-      {"qd1", [](const OutputRow& r) { return r.qd[0]; }},   {"qd2", [](const OutputRow& r) { return r.qd[1]; }},
+      {"qm1", [](const OutputRow& r) { return r.qm[0]; }},
+      {"qm2", [](const OutputRow& r) { return r.qm[1]; }},
+      {"dqm1", [](const OutputRow& r) { return r.dqm[0]; }},
+      {"dqm2", [](const OutputRow& r) { return r.dqm[1]; }},
+      {"qs1", [](const OutputRow& r) { return r.qs[0]; }},
+      {"qs2", [](const OutputRow& r) { return r.qs[1]; }},
+      {"dqs1", [](const OutputRow& r) { return r.dqs[0]; }},
+      {"dqs2", [](const OutputRow& r) { return r.dqs[1]; }},
+      {"qrs1", [](const OutputRow& r) { return r.qrs[0]; }},
+      {"qrs2", [](const OutputRow& r) { return r.qrs[1]; }},
+      {"qd1", [](const OutputRow& r) { return r.qd[0]; }},
+      {"qd2", [](const OutputRow& r) { return r.qd[1]; }},
   };
   const std::vector<double>& time = reference.column("t");
   for (const Column& column : columns) {
@@ -68,7 +73,8 @@ void compare_with_reference(const std::string& name) {
     if (sync) {
       EXPECT_NEAR(*metrics.sync_time[joint], *sync, output_step * 1.001);
     }
-    ASSERT_EQ(tracking.has_value(), metrics.tracking_time[joint].has_value()) << name << " tracking " << joint + 1;
+    ASSERT_EQ(tracking.has_value(), metrics.tracking_time[joint].has_value())
+        << name << " tracking " << joint + 1;
     if (tracking) {
       EXPECT_NEAR(*metrics.tracking_time[joint], *tracking, output_step * 1.001);
     }
@@ -80,7 +86,9 @@ void compare_with_reference(const std::string& name) {
 
 TEST(IndependentSimulator, PaperScenarioInPhaseAtTightTolerance) { compare_with_reference("paper-tight"); }
 
-TEST(IndependentSimulator, PaperScenarioInAntiPhaseAtTightTolerance) { compare_with_reference("paper-antiphase"); }
+TEST(IndependentSimulator, PaperScenarioInAntiPhaseAtTightTolerance) {
+  compare_with_reference("paper-antiphase");
+}
 
 }  // namespace
 }  // namespace legsync

@@ -94,7 +94,7 @@ TEST(Circle, UnreachablePathIsRefusedWithItsTimeAndPoint) {
 TEST(Circle, PathThroughTheStraightKneeIsRefusedAsSingular) {
   CirclePath path = paper_path();
   path.center = {0.0, -1.6};
-  path.radius = 0.4;  // touches (0, -2.0) = l1 + l2: straight knee
+  path.radius = 0.4;                           // touches (0, -2.0) = l1 + l2: straight knee
   path.phase = -std::numbers::pi / 2.0 + 0.3;  // not at the start
   try {
     const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0, 1e-3);

@@ -35,21 +35,18 @@ struct RegressorBound {
 
 /// A base parameter that the controller's pbar does not bound (MODEL.md, erratum 6).
 struct UnboundedParameter {
-  int index;          ///< 0..3 into p = [alpha beta epsilon eta]
-  std::string name;   ///< "alpha", "beta", "epsilon" or "eta"
-  double magnitude;   ///< |p_j| of the leg, kg m^2
-  double bound;       ///< pbar_j, kg m^2
+  int index;         ///< 0..3 into p = [alpha beta epsilon eta]
+  std::string name;  ///< "alpha", "beta", "epsilon" or "eta"
+  double magnitude;  ///< |p_j| of the leg, kg m^2
+  double bound;      ///< pbar_j, kg m^2
 };
 
 /// The entries j with |p_j| > pbar_j: where the eq. 28 guarantee does not hold.
-[[nodiscard]] std::vector<UnboundedParameter> unbounded_parameters(const LegModel& leg,
-                                                                   const Vector4& pbar);
+[[nodiscard]] std::vector<UnboundedParameter> unbounded_parameters(const LegModel& leg, const Vector4& pbar);
 
 /// The bounds used when a constant-gain controller gives none: pbar = |p| + 0.5 and
 /// xi = 0.1, the margins behind the paper scenario's gains (SCENARIO.md).
-[[nodiscard]] inline Vector4 default_pbar(const LegModel& leg) {
-  return leg.p().cwiseAbs().array() + 0.5;
-}
+[[nodiscard]] inline Vector4 default_pbar(const LegModel& leg) { return leg.p().cwiseAbs().array() + 0.5; }
 inline constexpr double kDefaultXi = 0.1;
 
 }  // namespace legsync

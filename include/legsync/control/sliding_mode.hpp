@@ -28,13 +28,13 @@ enum class GainType {
 
 /// Parameters of a sliding-mode controller.
 struct SlidingModeParameters {
-  Vector2 lambda = {5.0, 5.0};            ///< diagonal of Lambda, 1/s
+  Vector2 lambda = {5.0, 5.0};  ///< diagonal of Lambda, 1/s
   Switching switching = Switching::saturation;
-  double boundary_layer = 0.05;           ///< Delta of sat(sigma/Delta) or tanh(sigma/Delta), rad/s
+  double boundary_layer = 0.05;  ///< Delta of sat(sigma/Delta) or tanh(sigma/Delta), rad/s
   GainType gain = GainType::constant;
-  Vector2 k = {0.0, 0.0};                 ///< constant gains, N m (gain = constant)
-  Vector4 pbar = Vector4::Zero();         ///< bounds on |alpha|, |beta|, |epsilon|, |eta|, kg m^2
-  double xi = 0.0;                        ///< the reaching margin of eq. 28, N m
+  Vector2 k = {0.0, 0.0};          ///< constant gains, N m (gain = constant)
+  Vector4 pbar = Vector4::Zero();  ///< bounds on |alpha|, |beta|, |epsilon|, |eta|, kg m^2
+  double xi = 0.0;                 ///< the reaching margin of eq. 28, N m
 };
 
 /// Everything the law computed, for logging and metrics.
@@ -49,12 +49,14 @@ struct SlidingModeOutput {
 [[nodiscard]] inline double switching_function(Switching switching, double sigma,
                                                double boundary_layer) noexcept {
   switch (switching) {
-    case Switching::sign: return sigma > 0.0 ? 1.0 : (sigma < 0.0 ? -1.0 : 0.0);
+    case Switching::sign:
+      return sigma > 0.0 ? 1.0 : (sigma < 0.0 ? -1.0 : 0.0);
     case Switching::saturation: {
       const double ratio = sigma / boundary_layer;
       return ratio > 1.0 ? 1.0 : (ratio < -1.0 ? -1.0 : ratio);
     }
-    case Switching::tanh: return std::tanh(sigma / boundary_layer);
+    case Switching::tanh:
+      return std::tanh(sigma / boundary_layer);
   }
   return 0.0;
 }
@@ -68,9 +70,8 @@ struct SlidingModeOutput {
 ///   e = q_ref - q, dq_r = dq_ref + Lambda e, ddq_r = ddq_ref + Lambda de,
 ///   sigma = de + Lambda e, tau_n = k_n s(sigma_n)                (MODEL.md; erratum 5)
 [[nodiscard]] inline SlidingModeOutput sliding_mode_control(const SlidingModeParameters& params,
-                                                            const LegModel& leg,
-                                                            const JointTrig& trig, const Vector2& q,
-                                                            const Vector2& dq,
+                                                            const LegModel& leg, const JointTrig& trig,
+                                                            const Vector2& q, const Vector2& dq,
                                                             const JointReference& reference) noexcept {
   SlidingModeOutput out;
   out.error = reference.q - q;

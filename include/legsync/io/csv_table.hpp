@@ -16,7 +16,7 @@ class CsvError : public std::runtime_error {
 };
 
 struct CsvTable {
-  std::vector<std::string> columns;        ///< header names
+  std::vector<std::string> columns;         ///< header names
   std::vector<std::vector<double>> values;  ///< values[column][row]
 
   [[nodiscard]] std::size_t rows() const noexcept { return values.empty() ? 0 : values.front().size(); }

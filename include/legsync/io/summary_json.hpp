@@ -12,10 +12,10 @@ namespace legsync {
 
 /// The eq. 28 design of one leg's gains: the bounds used and the gains they give.
 struct GainDesign {
-  Vector4 pbar;            ///< kg m^2
-  double xi = 0.0;         ///< N m
+  Vector4 pbar;               ///< kg m^2
+  double xi = 0.0;            ///< N m
   bool bounds_given = false;  ///< from the scenario; otherwise default_pbar and kDefaultXi
-  Vector2 k;               ///< N m
+  Vector2 k;                  ///< N m
 };
 
 /// The eq. 28 gains of a leg from `bound`, with the scenario's pbar and xi or the defaults.

@@ -3,9 +3,8 @@
 // noexcept and allocation-free: it is the simulator's and the controller's hot path.
 #pragma once
 
-#include <cmath>
-
 #include <Eigen/Core>
+#include <cmath>
 
 #include "legsync/model/leg_model.hpp"
 
@@ -19,10 +18,16 @@ using Matrix24 = Eigen::Matrix<double, 2, 4>;
 /// The sines and cosines of one joint configuration, computed once and shared by every
 /// term that needs them (so a right-hand side evaluates each trigonometric function once).
 struct JointTrig {
-  double s1, c1, s2, c2, s12, c12;  ///< sin q1, cos q1, sin q2, cos q2, sin(q1+q2), cos(q1+q2)
+  /// sin q1, cos q1, sin q2, cos q2, sin(q1+q2), cos(q1+q2); q = 0 by default.
+  double s1 = 0.0, c1 = 1.0, s2 = 0.0, c2 = 1.0, s12 = 0.0, c12 = 1.0;
+  JointTrig() noexcept = default;
   explicit JointTrig(const Vector2& q) noexcept
-      : s1(std::sin(q[0])), c1(std::cos(q[0])), s2(std::sin(q[1])), c2(std::cos(q[1])),
-        s12(s1 * c2 + c1 * s2), c12(c1 * c2 - s1 * s2) {}
+      : s1(std::sin(q[0])),
+        c1(std::cos(q[0])),
+        s2(std::sin(q[1])),
+        c2(std::cos(q[1])),
+        s12(s1 * c2 + c1 * s2),
+        c12(c1 * c2 - s1 * s2) {}
 };
 
 /// H(q), kg m^2 (MODEL.md: H11 = alpha + 2 eps c2 + 2 eta s2, H12 = beta + eps c2 + eta s2).
@@ -56,23 +61,26 @@ struct JointTrig {
 }
 
 /// tau = H ddq + C dq + g, N m.
-[[nodiscard]] inline Vector2 inverse_dynamics(const LegModel& model, const Vector2& q,
-                                              const Vector2& dq, const Vector2& ddq) noexcept {
+[[nodiscard]] inline Vector2 inverse_dynamics(const LegModel& model, const Vector2& q, const Vector2& dq,
+                                              const Vector2& ddq) noexcept {
   const JointTrig trig(q);
   return inertia(model, trig) * ddq + coriolis(model, trig, dq) * dq + gravity(model, trig);
 }
 
-/// ddq = H^-1 (tau - C dq - g), rad/s^2, with the 2x2 inverse in closed form.
-[[nodiscard]] inline Vector2 forward_dynamics(const LegModel& model, const JointTrig& trig,
-                                              const Vector2& dq, const Vector2& tau) noexcept {
-  const Matrix2 H = inertia(model, trig);
-  const Vector2 rhs = tau - coriolis(model, trig, dq) * dq - gravity(model, trig);
+/// H^-1 b for a 2x2 H, by Cramer's rule (H is positive definite: LegModel guarantees it).
+[[nodiscard]] inline Vector2 solve_inertia(const Matrix2& H, const Vector2& b) noexcept {
   const double det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0);
-  return {(H(1, 1) * rhs[0] - H(0, 1) * rhs[1]) / det, (H(0, 0) * rhs[1] - H(1, 0) * rhs[0]) / det};
+  return {(H(1, 1) * b[0] - H(0, 1) * b[1]) / det, (H(0, 0) * b[1] - H(1, 0) * b[0]) / det};
 }
 
-[[nodiscard]] inline Vector2 forward_dynamics(const LegModel& model, const Vector2& q,
-                                              const Vector2& dq, const Vector2& tau) noexcept {
+/// ddq = H^-1 (tau - C dq - g), rad/s^2.
+[[nodiscard]] inline Vector2 forward_dynamics(const LegModel& model, const JointTrig& trig, const Vector2& dq,
+                                              const Vector2& tau) noexcept {
+  return solve_inertia(inertia(model, trig), tau - coriolis(model, trig, dq) * dq - gravity(model, trig));
+}
+
+[[nodiscard]] inline Vector2 forward_dynamics(const LegModel& model, const Vector2& q, const Vector2& dq,
+                                              const Vector2& tau) noexcept {
   return forward_dynamics(model, JointTrig(q), dq, tau);
 }
 
@@ -82,17 +90,16 @@ struct Regressor {
   Vector2 w;   ///< [rho1 rho2 c1, 0], N m
 };
 
-[[nodiscard]] inline Regressor regressor(const LegModel& model, const JointTrig& trig,
-                                         const Vector2& dq, const Vector2& dq_r,
-                                         const Vector2& ddq_r) noexcept {
+[[nodiscard]] inline Regressor regressor(const LegModel& model, const JointTrig& trig, const Vector2& dq,
+                                         const Vector2& dq_r, const Vector2& ddq_r) noexcept {
   const BaseLegParameters& p = model.base();
   const double a1 = 2.0 * ddq_r[0] + ddq_r[1];
   const double v1 = dq[1] * dq_r[0] + (dq[0] + dq[1]) * dq_r[1];
   const double v2 = dq[0] * dq_r[0];
   Regressor r;
   r.Y << ddq_r[0] + p.rho2 * trig.c1, ddq_r[1] - p.rho2 * trig.c1,
-      trig.c2 * a1 - trig.s2 * v1 + p.rho2 * trig.c12, trig.s2 * a1 + trig.c2 * v1 + p.rho2 * trig.s12,
-      0.0, ddq_r[0] + ddq_r[1], trig.c2 * ddq_r[0] + trig.s2 * v2 + p.rho2 * trig.c12,
+      trig.c2 * a1 - trig.s2 * v1 + p.rho2 * trig.c12, trig.s2 * a1 + trig.c2 * v1 + p.rho2 * trig.s12, 0.0,
+      ddq_r[0] + ddq_r[1], trig.c2 * ddq_r[0] + trig.s2 * v2 + p.rho2 * trig.c12,
       trig.s2 * ddq_r[0] - trig.c2 * v2 + p.rho2 * trig.s12;
   r.w << p.rho1 * p.rho2 * trig.c1, 0.0;
   return r;

@@ -28,8 +28,7 @@ class LegModel {
  public:
   /// Validates masses >= 0, lengths > 0, inertias >= 0, finite values, and that H(q) is
   /// positive definite for every q; derives the base parameters.
-  static LegModel from_physical(const PhysicalLegParameters& physical,
-                                double gravity = kStandardGravity);
+  static LegModel from_physical(const PhysicalLegParameters& physical, double gravity = kStandardGravity);
   /// Validates finite values, l1, l2 > 0, beta > 0 and alpha beta - beta^2 - epsilon^2 -
   /// eta^2 > 0 (H positive definite for every q).
   static LegModel from_base(const BaseLegParameters& base);

@@ -31,13 +31,13 @@ enum class IntegratorKind {
 
 /// [simulation]
 struct SimulationSettings {
-  double duration = 15.0;                     ///< s, > 0
+  double duration = 15.0;  ///< s, > 0
   IntegratorKind integrator = IntegratorKind::dopri5;
-  std::optional<double> rtol;                 ///< relative tolerance; required for dopri5
-  std::optional<double> atol;                 ///< absolute tolerance (rad, rad/s); required for dopri5
-  std::optional<double> max_step;             ///< s; dopri5 only; default a tenth of the run (ode45)
-  std::optional<double> step;                 ///< s; required for rk4
-  double output_dt = 0.001;                   ///< s, spacing of timeseries.csv rows
+  std::optional<double> rtol;      ///< relative tolerance; required for dopri5
+  std::optional<double> atol;      ///< absolute tolerance (rad, rad/s); required for dopri5
+  std::optional<double> max_step;  ///< s; dopri5 only; default a tenth of the run (ode45)
+  std::optional<double> step;      ///< s; required for rk4
+  double output_dt = 0.001;        ///< s, spacing of timeseries.csv rows
 };
 
 enum class SyncMode {

@@ -33,20 +33,19 @@ class MasterHistory {
 
 /// Everything the closed loop computes at one instant.
 struct ClosedLoopEvaluation {
-  DesiredState desired;          ///< the master's desired path point
-  SlidingModeOutput master;      ///< master control law
-  SlidingModeOutput slave;       ///< slave control law
+  DesiredState desired;      ///< the master's desired path point
+  SlidingModeOutput master;  ///< master control law
+  SlidingModeOutput slave;   ///< slave control law
   JointReference slave_reference;
-  Vector2 master_acceleration;   ///< ddq_m, rad/s^2
-  Vector2 slave_acceleration;    ///< ddq_s, rad/s^2
+  Vector2 master_acceleration;  ///< ddq_m, rad/s^2
+  Vector2 slave_acceleration;   ///< ddq_s, rad/s^2
 };
 
 class ClosedLoop {
  public:
   /// `history` must outlive the loop and hold the master's past by the time it is needed
   /// (anti-phase only: t - delay must lie inside it); it may be null in phase.
-  ClosedLoop(const Scenario& scenario, const CircleTrajectory& trajectory,
-             const MasterHistory* history);
+  ClosedLoop(const Scenario& scenario, const CircleTrajectory& trajectory, const MasterHistory* history);
 
   /// dx/dt.
   void operator()(double t, const ClosedLoopState& x, ClosedLoopState& dxdt) noexcept;
@@ -61,8 +60,8 @@ class ClosedLoop {
 
  private:
   /// The master's control and acceleration at (t, x_m).
-  void master_dynamics(double t, const MasterState& xm, DesiredState& desired,
-                       SlidingModeOutput& control, Vector2& acceleration) const noexcept;
+  void master_dynamics(double t, const MasterState& xm, DesiredState& desired, SlidingModeOutput& control,
+                       Vector2& acceleration) const noexcept;
   [[nodiscard]] JointReference delayed_master_reference(double t) const noexcept;
 
   const CircleTrajectory& trajectory_;

@@ -30,8 +30,13 @@ struct DenseStep {
   /// The first `M` components of the step, e.g. one subsystem of a coupled state.
   template <int M>
   [[nodiscard]] DenseStep<M> head() const noexcept {
-    return {t0, h, y0.template head<M>(), r1.template head<M>(), r2.template head<M>(),
-            r3.template head<M>(), r4.template head<M>()};
+    return {t0,
+            h,
+            y0.template head<M>(),
+            r1.template head<M>(),
+            r2.template head<M>(),
+            r3.template head<M>(),
+            r4.template head<M>()};
   }
 };
 

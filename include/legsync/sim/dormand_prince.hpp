@@ -22,16 +22,15 @@ inline constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
 inline constexpr double a21 = 1.0 / 5;
 inline constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
 inline constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-inline constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
-                        a54 = -212.0 / 729;
-inline constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                        a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+inline constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+inline constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                        a65 = -5103.0 / 18656;
 // 5th-order weights b (= row 7 of A: first same as last).
 inline constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                         b6 = 11.0 / 84;
 // e = b - bhat, bhat the embedded 4th-order weights (b7 = 0, bhat7 = 1/40).
-inline constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
-                        e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+inline constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                        e6 = 22.0 / 525, e7 = -1.0 / 40;
 // Dense output (Hairer's dopri5 "d" coefficients).
 inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
                         d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
@@ -49,8 +48,8 @@ struct Dopri5Step {
 /// One step of size h from (t, y) with k1 = f(t, y); six evaluations of f. Fills `dense`
 /// with the step's continuous extension when it is not null.
 template <int N, class System>
-void dopri5_step(System& system, double t, const StateVector<N>& y, const StateVector<N>& k1,
-                 double h, Dopri5Step<N>& out, DenseStep<N>* dense, IntegratorStatistics& stats) {
+void dopri5_step(System& system, double t, const StateVector<N>& y, const StateVector<N>& k1, double h,
+                 Dopri5Step<N>& out, DenseStep<N>* dense, IntegratorStatistics& stats) {
   using namespace dopri5_tableau;
   StateVector<N> k2, k3, k4, k5, k6, stage;
   stage = y + h * a21 * k1;
@@ -103,15 +102,15 @@ template <int N>
 /// would fall below 16 eps |t| (ode45's limit).
 template <int N, class System, class Observer>
 void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end,
-                      const AdaptiveOptions& options, IntegratorStatistics& stats,
-                      Observer&& on_step) {
+                      const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
   constexpr double kPower = 1.0 / 5.0;
   const double span = t_end - t0;
   const double max_step = options.max_step > 0.0 ? std::min(options.max_step, span) : 0.1 * span;
   StateVector<N> k1;
   system(t0, y, k1);
   ++stats.rhs_evaluations;
-  if (!k1.allFinite() || !y.allFinite()) throw_integration_error("the initial state or its derivative is not finite", t0, y);
+  if (!k1.allFinite() || !y.allFinite())
+    throw_integration_error("the initial state or its derivative is not finite", t0, y);
 
   double t = t0;
   double h = options.initial_step;

@@ -26,8 +26,8 @@ std::string describe_state(double time, const double* state, int size);
 template <class Vector>
 [[noreturn]] void throw_integration_error(const std::string& what, double time, const Vector& y) {
   std::vector<double> state(y.data(), y.data() + y.size());
-  throw IntegrationError(what + " " + describe_state(time, y.data(), static_cast<int>(y.size())),
-                         time, std::move(state));
+  throw IntegrationError(what + " " + describe_state(time, y.data(), static_cast<int>(y.size())), time,
+                         std::move(state));
 }
 
 }  // namespace legsync

@@ -44,7 +44,8 @@ void integrate_rk4(System& system, StateVector<N>& y, double t0, double t_end, d
   StateVector<N> k1, k_next, y1;
   system(t0, y, k1);
   ++stats.rhs_evaluations;
-  if (!k1.allFinite() || !y.allFinite()) throw_integration_error("the initial state or its derivative is not finite", t0, y);
+  if (!k1.allFinite() || !y.allFinite())
+    throw_integration_error("the initial state or its derivative is not finite", t0, y);
   DenseStep<N> dense;
   double t = t0;
   for (long n = 1; n <= count; ++n) {
@@ -54,8 +55,8 @@ void integrate_rk4(System& system, StateVector<N>& y, double t0, double t_end, d
     system(t_next, y1, k_next);
     ++stats.rhs_evaluations;
     if (!y1.allFinite() || !k_next.allFinite()) {
-      throw_integration_error("the state stopped being finite (is the step beyond the stability limit?)",
-                              t, y);
+      throw_integration_error("the state stopped being finite (is the step beyond the stability limit?)", t,
+                              y);
     }
     dense.t0 = t;
     dense.h = h;

@@ -13,10 +13,10 @@
 namespace legsync {
 
 struct SimulationResult {
-  std::vector<OutputRow> rows;       ///< one per output time (output_times)
-  IntegratorStatistics statistics;   ///< accepted steps, rejections, rhs evaluations
-  double wall_time_s = 0.0;          ///< the simulation itself (SCENARIO.md's wall_time_s)
-  double delay = 0.0;                ///< the slave reference's delay, s
+  std::vector<OutputRow> rows;            ///< one per output time (output_times)
+  IntegratorStatistics statistics;        ///< accepted steps, rejections, rhs evaluations
+  double wall_time_s = 0.0;               ///< the simulation itself (SCENARIO.md's wall_time_s)
+  double delay = 0.0;                     ///< the slave reference's delay, s
   RegressorBound master_regressor_bound;  ///< |Y|, |w| of the master along the run's rows
   RegressorBound slave_regressor_bound;   ///< the same for the slave
   std::vector<std::string> warnings;      ///< from validate()

@@ -44,8 +44,7 @@ class PathError : public std::invalid_argument {
 class CircleTrajectory {
  public:
   /// `check_spacing` is the largest time between two checked points, s.
-  CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration,
-                   double check_spacing,
+  CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration, double check_spacing,
                    double singularity_threshold = kDefaultSingularityThreshold);
 
   /// The desired state at t in [0, duration] (clamped outside it for the unwrapping).
