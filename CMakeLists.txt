@@ -22,6 +22,8 @@ option(LEGSYNC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ${_legsync
 option(LEGSYNC_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(LEGSYNC_BUILD_APPS "Build the legsync command line" ON)
 option(LEGSYNC_MUJOCO_TESTS "Cross-check the dynamics against MuJoCo (libmujoco-dev)" ON)
+option(LEGSYNC_BUILD_BENCH "Build the integrator comparison (legsync bench) and the benchmarks in bench/"
+       ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
@@ -35,6 +37,9 @@ if(LEGSYNC_WARNINGS_AS_ERRORS)
 endif()
 
 add_subdirectory(src)
+if(LEGSYNC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(LEGSYNC_BUILD_APPS)
   add_subdirectory(apps/legsync)
 endif()

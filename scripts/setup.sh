@@ -14,6 +14,8 @@ packages=(
   libmujoco-dev libqhull-dev  # the independent physics engine the tests compare against
                               # (MuJoCo's CMake package names qhull's headers)
   clang-format              # the formatting check
+  libboost-dev libsundials-dev libbenchmark-dev  # bench/: `legsync bench` compares our integrators
+                              # with Boost.Odeint and SUNDIALS CVODE 6; the Google Benchmark suite
 )
 
 missing=()

@@ -12,10 +12,13 @@ add_library(legsync
   trajectory/circle.cpp
   control/sliding_mode.cpp
   control/gain_design.cpp
+  control/controller.cpp
   scenario/scenario.cpp
   sim/integration_error.cpp
   sim/closed_loop.cpp
+  sim/closed_loop_jacobian.cpp
   sim/simulate.cpp
+  sim/stiffness.cpp
   metrics/sync_metrics.cpp
   io/scenario_reader.cpp
   io/paper_scenario.cpp
@@ -24,6 +27,8 @@ add_library(legsync
   io/csv_table.cpp
   io/summary_json.cpp
   plot/figures.cpp
+  plot/gnuplot.cpp
+  plot/jitter_histogram.cpp
   ${paper_scenario_source})
 add_library(legsync::legsync ALIAS legsync)
 set_target_properties(legsync PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME legsync)
@@ -37,3 +42,23 @@ target_compile_definitions(legsync PRIVATE LEGSYNC_VERSION="${PROJECT_VERSION}")
 install(TARGETS legsync EXPORT legsyncTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# The C ABI (include/legsync/legsync_c.h): a shared library exporting only its C functions,
+# with legsync (static) linked inside.
+add_library(legsync_c SHARED c_api/legsync_c.cpp)
+add_library(legsync::legsync_c ALIAS legsync_c)
+set_target_properties(legsync_c PROPERTIES EXPORT_NAME legsync_c VERSION ${PROJECT_VERSION}
+                                           SOVERSION ${PROJECT_VERSION_MAJOR} CXX_VISIBILITY_PRESET hidden
+                                           VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(legsync_c PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(legsync_c PRIVATE legsync $<BUILD_INTERFACE:legsync_warnings>)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  set(legsync_c_map ${CMAKE_CURRENT_SOURCE_DIR}/c_api/legsync_c.map)
+  target_link_options(legsync_c PRIVATE "LINKER:--version-script=${legsync_c_map}")
+  set_property(TARGET legsync_c APPEND PROPERTY LINK_DEPENDS ${legsync_c_map})
+endif()
+install(TARGETS legsync_c EXPORT legsyncTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

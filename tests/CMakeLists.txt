@@ -22,16 +22,27 @@ if(LEGSYNC_MUJOCO_TESTS)
   target_link_libraries(mujoco_tests PRIVATE mujoco::mujoco)
 endif()
 legsync_test(trajectory_tests trajectory/circle_test.cpp)
-legsync_test(control_tests control/sliding_mode_test.cpp control/gain_design_test.cpp)
+legsync_test(control_tests control/sliding_mode_test.cpp control/gain_design_test.cpp
+                           control/controller_test.cpp)
+# Its own binary: it replaces the global operator new to count allocations.
+legsync_test(controller_allocation_tests control/controller_allocation_test.cpp)
 legsync_test(sim_tests sim/dormand_prince_test.cpp sim/runge_kutta4_test.cpp sim/energy_test.cpp
-                       sim/reference_test.cpp sim/paper_test.cpp)
+                       sim/reference_test.cpp sim/paper_test.cpp sim/closed_loop_jacobian_test.cpp
+                       sim/rosenbrock23_test.cpp sim/stiffness_test.cpp)
 target_link_libraries(sim_tests PRIVATE nlohmann_json::nlohmann_json)
 legsync_test(metrics_tests metrics/sync_metrics_test.cpp)
 legsync_test(io_tests io/scenario_reader_test.cpp io/timeseries_csv_test.cpp io/summary_json_test.cpp)
 target_link_libraries(io_tests PRIVATE nlohmann_json::nlohmann_json)
+# The C ABI from a C99 program; install_consumer runs it again against the installed library.
+add_executable(c_api_consumer c_api/c_consumer.c)
+set_target_properties(c_api_consumer PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(c_api_consumer PRIVATE -pedantic-errors)
+target_link_libraries(c_api_consumer PRIVATE legsync::legsync_c legsync_warnings $<$<PLATFORM_ID:Linux>:m>)
+add_test(NAME c_api_consumer COMMAND c_api_consumer ${PROJECT_SOURCE_DIR}/scenarios/paper.toml)
 if(LEGSYNC_BUILD_APPS)
-  legsync_test(cli_tests cli/cli_test.cpp)
+  legsync_test(cli_tests cli/cli_test.cpp cli/bench_test.cpp cli/loop_test.cpp)
   target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_tests PRIVATE LEGSYNC_HAVE_BENCH=$<TARGET_EXISTS:legsync_bench_core>)
   add_dependencies(cli_tests legsync_cli)
 endif()
 
@@ -47,6 +58,6 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE formatted_sources CONFIGURE_DEPENDS
        ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/apps/*.cpp
        ${PROJECT_SOURCE_DIR}/apps/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
-       ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+       ${PROJECT_SOURCE_DIR}/bench/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.hpp)
   add_test(NAME clang_format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${formatted_sources})
 endif()

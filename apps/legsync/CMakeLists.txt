@@ -1,5 +1,12 @@
 find_package(CLI11 2 REQUIRED)
-add_executable(legsync_cli main.cpp commands.cpp)
+add_executable(legsync_cli main.cpp commands.cpp cli_support.cpp)
 set_target_properties(legsync_cli PROPERTIES OUTPUT_NAME legsync RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(legsync_cli PRIVATE legsync::legsync CLI11::CLI11 legsync_warnings)
+# `legsync bench` when the bench core is built (LEGSYNC_BUILD_BENCH, bench/CMakeLists.txt).
+target_sources(legsync_cli PRIVATE bench_command.cpp)
+target_link_libraries(legsync_cli PRIVATE $<TARGET_NAME_IF_EXISTS:legsync_bench_core>)
+target_compile_definitions(legsync_cli PRIVATE LEGSYNC_HAVE_BENCH=$<TARGET_EXISTS:legsync_bench_core>)
+# `legsync loop`: the controllers in a soft real-time loop (loop_summary.json by nlohmann/json).
+target_sources(legsync_cli PRIVATE loop_command.cpp)
+target_link_libraries(legsync_cli PRIVATE nlohmann_json::nlohmann_json)
 install(TARGETS legsync_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "legsync/control/gain_design.hpp"
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/scenario_reader.hpp"
@@ -18,6 +19,7 @@
 #include "legsync/plot/figures.hpp"
 #include "legsync/sim/integration_error.hpp"
 #include "legsync/sim/simulate.hpp"
+#include "legsync/sim/stiffness.hpp"
 
 namespace legsync::cli {
 namespace {
@@ -26,29 +28,10 @@ namespace fs = std::filesystem;
 
 /// The files a run writes; removed before a new run so a failed one leaves none behind
 /// that could pass for its results.
-const char* const kResultFiles[] = {"timeseries.csv", "summary.json", "figure3_legs.png",
-                                    "figure4_joints.png", "figure5_torques.png"};
+constexpr const char* kResultFiles[] = {"timeseries.csv", "summary.json", "figure3_legs.png",
+                                        "figure4_joints.png", "figure5_torques.png"};
 
 Scenario load(const std::string& file) { return file.empty() ? paper_scenario() : read_scenario_file(file); }
-
-std::string format_time(const std::optional<double>& t) {
-  if (!t) return "never";
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(3) << *t << " s";
-  return out.str();
-}
-
-std::string format_vector(const Eigen::VectorXd& v, int precision = 6) {
-  std::ostringstream out;
-  out << std::setprecision(precision) << "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
-  out << "]";
-  return out.str();
-}
-
-void print_warnings(const std::vector<std::string>& warnings) {
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-}
 
 /// Progress on long runs: a live line on a terminal, a line per 10 % otherwise; silent for
 /// the first second so short runs print nothing.
@@ -89,25 +72,13 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
-void prepare_output_folder(const fs::path& out) {
-  std::error_code error;
-  fs::create_directories(out, error);
-  if (error) throw OutputError("cannot create the output folder " + out.string() + ": " + error.message());
-  // Fail now, not after a long run, if the folder cannot be written.
-  write_file_atomically(out / ".legsync-write-test", "");
-  fs::remove(out / ".legsync-write-test", error);
-  for (const char* name : kResultFiles) {
-    fs::remove(out / name, error);
-    if (error) throw OutputError("cannot remove the old " + (out / name).string() + ": " + error.message());
-  }
-}
-
 }  // namespace
 
 int run_command(const RunOptions& options) {
   std::optional<Scenario> loaded;
   try {
     loaded = load(options.scenario);
+    if (options.integrator) loaded->simulation.integrator = *integrator_from_string(*options.integrator);
     if (options.rtol) loaded->simulation.rtol = options.rtol;
     if (options.atol) loaded->simulation.atol = options.atol;
     if (options.max_step) loaded->simulation.max_step = options.max_step;
@@ -126,7 +97,7 @@ int run_command(const RunOptions& options) {
                    "(apt-get install gnuplot-nox) or run with --no-figures\n";
       return kExitRunFailed;
     }
-    prepare_output_folder(out);
+    prepare_output_folder(out, kResultFiles);
     Progress progress(scenario.simulation.duration, !options.quiet);
     SimulationOptions sim_options;
     sim_options.progress = [&](double t) { progress(t); };
@@ -152,18 +123,13 @@ int run_command(const RunOptions& options) {
       std::cout << "legsync run: " << scenario.name << " (" << to_string(scenario.sync.mode) << ", "
                 << scenario.simulation.duration << " s, " << to_string(scenario.simulation.integrator)
                 << ")\n";
-      std::cout << "  sync time (slave)      joint 1 " << format_time(metrics.sync_time[0]) << ", joint 2 "
-                << format_time(metrics.sync_time[1]) << "  (tolerance " << scenario.sync_tolerance * 100
-                << " % of amplitude: " << format_vector(metrics.sync_tolerance, 3) << " rad)\n";
-      std::cout << "  tracking time (master) joint 1 " << format_time(metrics.tracking_time[0])
-                << ", joint 2 " << format_time(metrics.tracking_time[1]) << "\n";
-      std::cout << "  RMS sync error " << format_vector(metrics.rms_es, 3) << " rad, tracking error "
-                << format_vector(metrics.rms_em, 3) << " rad\n";
-      std::cout << "  peak torque master " << format_vector(metrics.max_abs_tau_m, 6) << " N m, slave "
-                << format_vector(metrics.max_abs_tau_s, 6) << " N m\n";
+      print_metrics(std::cout, scenario, metrics);
       std::cout << "  " << result.statistics.accepted_steps << " steps (" << result.statistics.rejected_steps
-                << " rejected), " << result.statistics.rhs_evaluations << " rhs evaluations, "
-                << std::setprecision(3) << result.wall_time_s << " s wall time\n";
+                << " rejected), " << result.statistics.rhs_evaluations << " rhs evaluations, ";
+      if (result.statistics.jacobian_evaluations > 0) {
+        std::cout << result.statistics.jacobian_evaluations << " jacobians, ";
+      }
+      std::cout << std::setprecision(3) << result.wall_time_s << " s wall time\n";
       std::cout << "  wrote " << (out / "timeseries.csv").string() << ", " << (out / "summary.json").string();
       for (const fs::path& f : figures) std::cout << ", " << f.filename().string();
       std::cout << "\n";
@@ -179,8 +145,7 @@ int run_command(const RunOptions& options) {
     std::cerr << "legsync run: the run failed: " << error.what() << "\n";
   }
   // Leave nothing that looks complete.
-  std::error_code ignored;
-  for (const char* name : kResultFiles) fs::remove(out / name, ignored);
+  remove_files(out, kResultFiles);
   return kExitRunFailed;
 }
 
@@ -214,7 +179,9 @@ int check_command(const CheckOptions& options) {
   std::optional<SimulationResult> run;
   if (options.along_run) {
     try {
-      run = simulate(scenario);
+      SimulationOptions analysis;
+      analysis.stiffness_points = 400;
+      run = simulate(scenario, analysis);
     } catch (const std::exception& error) {
       std::cerr << "legsync check: the run failed: " << error.what() << "\n";
       return kExitRunFailed;
@@ -260,6 +227,25 @@ int check_command(const CheckOptions& options) {
   };
   report("master", scenario.master, run ? &run->master_regressor_bound : nullptr);
   report("slave", scenario.slave, run ? &run->slave_regressor_bound : nullptr);
+
+  const auto stiffness = [&](const StiffnessReport& r) {
+    std::cout << std::setprecision(4) << "  " << r.where << " (" << r.points << " states):\n"
+              << "    fastest eigenvalue " << r.fastest_eigenvalue.real();
+    if (r.fastest_eigenvalue.imag() != 0.0)
+      std::cout << " " << (r.fastest_eigenvalue.imag() > 0 ? "+" : "-") << " "
+                << std::abs(r.fastest_eigenvalue.imag()) << "i";
+    std::cout << " 1/s (at t = " << r.time_of_fastest << " s)\n"
+              << "    largest stable step: rk4 " << r.rk4_max_step * 1e3 << " ms, explicit Euler "
+              << r.euler_max_step * 1e3 << " ms\n"
+              << "    largest stable period of a sampled (zero-order hold) controller: "
+              << r.sampled_controller_max_period * 1e3 << " ms (" << 1.0 / r.sampled_controller_max_period
+              << " Hz)\n";
+  };
+  std::cout << "\nstiffness of the closed loop\n";
+  const StiffnessReport along_path = stiffness_along_path(scenario);
+  stiffness(along_path);
+  if (run && run->stiffness) stiffness(*run->stiffness);
+  for (const std::string& w : stability_warnings(scenario, along_path)) warnings.push_back(w);
   if (!warnings.empty()) std::cout << "\n";
   print_warnings(warnings);
   return kExitSuccess;

@@ -16,6 +16,7 @@ struct RunOptions {
   std::string out = "out/run";  ///< output folder
   bool figures = true;
   bool quiet = false;
+  std::optional<std::string> integrator;             ///< override of simulation.integrator
   std::optional<double> rtol, atol, max_step, step;  ///< overrides of [simulation]
 };
 int run_command(const RunOptions& options);

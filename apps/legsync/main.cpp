@@ -2,8 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "bench_command.hpp"
 #include "commands.hpp"
 #include "legsync/io/summary_json.hpp"
+#include "loop_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace legsync::cli;
@@ -24,9 +26,11 @@ int main(int argc, char** argv) {
   run_app->add_flag(
       "--no-figures", [&](std::int64_t) { run.figures = false; }, "Skip the PNG figures (no gnuplot needed)");
   run_app->add_flag("-q,--quiet", run.quiet, "Print nothing but errors");
-  run_app->add_option("--rtol", run.rtol, "Override simulation.rtol (dopri5)");
-  run_app->add_option("--atol", run.atol, "Override simulation.atol (dopri5)");
-  run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (dopri5)");
+  run_app->add_option("--integrator", run.integrator, "Override simulation.integrator")
+      ->check(CLI::IsMember({"dopri5", "rk4", "rosenbrock23"}));
+  run_app->add_option("--rtol", run.rtol, "Override simulation.rtol (dopri5, rosenbrock23)");
+  run_app->add_option("--atol", run.atol, "Override simulation.atol (dopri5, rosenbrock23)");
+  run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (dopri5, rosenbrock23)");
   run_app->add_option("--step", run.step, "Override simulation.step, s (rk4)");
 
   CheckOptions check;
@@ -46,6 +50,12 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"paper"}));
 
+  BenchOptions bench;
+  CLI::App* bench_app = add_bench_subcommand(app, bench);
+
+  LoopOptions loop;
+  CLI::App* loop_app = add_loop_subcommand(app, loop);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -61,5 +71,7 @@ int main(int argc, char** argv) {
   if (run_app->parsed()) return run_command(run);
   if (check_app->parsed()) return check_command(check);
   if (scenario_app->parsed()) return scenario_command(which);
+  if (bench_app->parsed()) return bench_command(bench, argc, argv);
+  if (loop_app->parsed()) return loop_command(loop);
   return kExitBadInput;
 }

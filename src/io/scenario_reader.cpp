@@ -261,8 +261,8 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   sim_table.allow_only({"duration", "integrator", "rtol", "atol", "max_step", "step", "output_dt"});
   SimulationSettings sim;
   sim.duration = sim_table.number("duration");
-  sim.integrator = sim_table.string("integrator", {"dopri5", "rk4"}) == "dopri5" ? IntegratorKind::dopri5
-                                                                                 : IntegratorKind::rk4;
+  const std::string integrator = sim_table.string("integrator", {"dopri5", "rk4", "rosenbrock23"});
+  sim.integrator = *integrator_from_string(integrator);
   sim.rtol = sim_table.optional_number("rtol");
   sim.atol = sim_table.optional_number("atol");
   sim.max_step = sim_table.optional_number("max_step");

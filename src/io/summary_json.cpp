@@ -59,6 +59,7 @@ std::string format_summary_json(const Scenario& scenario, const SimulationResult
       {"rhs_evaluations", result.statistics.rhs_evaluations},
       {"wall_time_s", result.wall_time_s},
       {"rejected_steps", result.statistics.rejected_steps},
+      {"jacobian_evaluations", result.statistics.jacobian_evaluations},
       {"rows", result.rows.size()},
       {"sync_tolerance", scenario.sync_tolerance},
       {"sync_tolerance_rad", array(metrics.sync_tolerance)},

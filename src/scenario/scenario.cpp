@@ -85,15 +85,18 @@ std::vector<std::string> validate_settings(const Scenario& scenario) {
   if (sim.atol) require_positive("simulation.atol", *sim.atol);
   if (sim.max_step) require_positive("simulation.max_step", *sim.max_step);
   if (sim.step) require_positive("simulation.step", *sim.step);
-  if (sim.integrator == IntegratorKind::dopri5) {
-    if (!sim.rtol) throw ScenarioError("simulation.rtol", "required for integrator \"dopri5\"");
-    if (!sim.atol) throw ScenarioError("simulation.atol", "required for integrator \"dopri5\"");
-    if (sim.step) warnings.push_back("simulation.step is ignored by the adaptive integrator \"dopri5\"");
+  // (Built by appending: GCC 12 warns falsely (-Wrestrict) on "\"" + std::string + "\"".)
+  std::string integrator(1, '"');
+  integrator.append(to_string(sim.integrator)).push_back('"');
+  if (is_adaptive(sim.integrator)) {
+    if (!sim.rtol) throw ScenarioError("simulation.rtol", "required for integrator " + integrator);
+    if (!sim.atol) throw ScenarioError("simulation.atol", "required for integrator " + integrator);
+    if (sim.step) warnings.push_back("simulation.step is ignored by the adaptive integrator " + integrator);
   } else {
-    if (!sim.step) throw ScenarioError("simulation.step", "required for integrator \"rk4\"");
+    if (!sim.step) throw ScenarioError("simulation.step", "required for integrator " + integrator);
     if (sim.rtol || sim.atol || sim.max_step) {
-      warnings.push_back(
-          "simulation.rtol, atol and max_step are ignored by the fixed-step integrator \"rk4\"");
+      warnings.push_back("simulation.rtol, atol and max_step are ignored by the fixed-step integrator " +
+                         integrator);
     }
   }
 
@@ -138,8 +141,17 @@ std::string_view to_string(IntegratorKind kind) noexcept {
       return "dopri5";
     case IntegratorKind::rk4:
       return "rk4";
+    case IntegratorKind::rosenbrock23:
+      return "rosenbrock23";
   }
   return "?";
+}
+
+std::optional<IntegratorKind> integrator_from_string(std::string_view name) noexcept {
+  for (IntegratorKind kind : {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::rosenbrock23}) {
+    if (to_string(kind) == name) return kind;
+  }
+  return std::nullopt;
 }
 
 std::string_view to_string(SyncMode mode) noexcept {

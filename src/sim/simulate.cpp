@@ -5,7 +5,9 @@
 
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
+#include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/runge_kutta4.hpp"
+#include "legsync/sim/stiffness.hpp"
 
 namespace legsync {
 
@@ -22,6 +24,13 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   SimulationResult result;
   result.warnings = validate_settings(scenario);
   const CircleTrajectory trajectory = make_trajectory(scenario);
+  if (scenario.simulation.integrator == IntegratorKind::rk4) {
+    // A fixed step beyond the stability limit does not always blow up: the saturation keeps
+    // the state bounded and the slave silently chatters. Say so before the run.
+    for (std::string& warning : stability_warnings(scenario, stiffness_along_path(scenario))) {
+      result.warnings.push_back(std::move(warning));
+    }
+  }
   // SCENARIO.md's wall_time_s: from the checked scenario to the rows in memory.
   const auto start = std::chrono::steady_clock::now();
   MasterHistory history;
@@ -57,7 +66,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   boundaries.push_back(duration);
 
   AdaptiveOptions adaptive;
-  if (sim.integrator == IntegratorKind::dopri5) {
+  if (is_adaptive(sim.integrator)) {
     adaptive.rtol = *sim.rtol;
     adaptive.atol = *sim.atol;
     // ode45's default, a tenth of the whole run (not of a segment).
@@ -66,10 +75,16 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   for (std::size_t s = 0; s + 1 < boundaries.size(); ++s) {
     const double t0 = boundaries[s];
     const double t1 = boundaries[s + 1];
-    if (sim.integrator == IntegratorKind::dopri5) {
-      integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
-    } else {
-      integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);
+    switch (sim.integrator) {
+      case IntegratorKind::dopri5:
+        integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
+        break;
+      case IntegratorKind::rosenbrock23:
+        integrate_rosenbrock23<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
+        break;
+      case IntegratorKind::rk4:
+        integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);
+        break;
     }
   }
   // Rounding may leave the last output time a hair past the last step's end.
@@ -78,6 +93,9 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   result.master_regressor_bound = loop.master_regressor_bound();
   result.slave_regressor_bound = loop.slave_regressor_bound();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.stiffness_points > 0) {
+    result.stiffness = stiffness_at_rows(loop, result.rows, options.stiffness_points, "along the run");
+  }
   return result;
 }
 

@@ -25,9 +25,13 @@ class ScenarioError : public std::invalid_argument {
 };
 
 enum class IntegratorKind {
-  dopri5,  ///< adaptive Dormand-Prince 5(4), ode45's semantics
-  rk4,     ///< classic fixed-step Runge-Kutta 4
+  dopri5,        ///< adaptive Dormand-Prince 5(4), ode45's semantics
+  rk4,           ///< classic fixed-step Runge-Kutta 4
+  rosenbrock23,  ///< adaptive L-stable Rosenbrock 2(3), ode23s's formula: for stiff loops
 };
+
+/// Whether the integrator chooses its own steps (needs rtol and atol).
+[[nodiscard]] constexpr bool is_adaptive(IntegratorKind kind) noexcept { return kind != IntegratorKind::rk4; }
 
 /// [simulation]
 struct SimulationSettings {
@@ -93,6 +97,8 @@ std::vector<std::string> validate_settings(const Scenario& scenario);
 [[nodiscard]] CircleTrajectory make_trajectory(const Scenario& scenario);
 
 [[nodiscard]] std::string_view to_string(IntegratorKind kind) noexcept;
+/// "dopri5", "rk4", "rosenbrock23" (the scenario's names); nullopt for any other.
+[[nodiscard]] std::optional<IntegratorKind> integrator_from_string(std::string_view name) noexcept;
 [[nodiscard]] std::string_view to_string(SyncMode mode) noexcept;
 
 }  // namespace legsync

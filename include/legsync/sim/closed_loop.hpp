@@ -15,6 +15,8 @@ namespace legsync {
 
 /// x = [q_m1, q_m2, dq_m1, dq_m2, q_s1, q_s2, dq_s1, dq_s2].
 using ClosedLoopState = StateVector<8>;
+/// d f / d x of the closed loop, 8 x 8.
+using ClosedLoopJacobian = Eigen::Matrix<double, 8, 8>;
 /// The master's part of x: [q_m, dq_m].
 using MasterState = StateVector<4>;
 
@@ -49,6 +51,25 @@ class ClosedLoop {
 
   /// dx/dt.
   void operator()(double t, const ClosedLoopState& x, ClosedLoopState& dxdt) noexcept;
+
+  /// The analytic Jacobian J = d(dx/dt)/dx at (t, x) (for implicit and Rosenbrock methods
+  /// and the stiffness diagnosis). Where the switching function has a kink (|sigma| =
+  /// boundary layer, or sigma = 0 under `sign`) it takes the one-sided derivative of the
+  /// side sigma is on. In anti-phase the delayed reference does not depend on x.
+  void jacobian(double t, const ClosedLoopState& x, ClosedLoopJacobian& J) const noexcept;
+
+  /// The Jacobian and the explicit time derivative d(dx/dt)/dt at fixed x (the desired
+  /// path, and in anti-phase the delayed reference, move with t), as Rosenbrock methods
+  /// need them. A `regressor` gain's own dependence on x and t is differenced numerically
+  /// (central differences); everything else is analytic.
+  void linearize(double t, const ClosedLoopState& x, ClosedLoopJacobian& J,
+                 ClosedLoopState& time_derivative) const noexcept;
+
+  /// The Jacobian split as J = passive + feedback: `feedback` is H^-1 d tau/dx (the torques'
+  /// dependence on the state, what a sampled controller holds between samples), `passive`
+  /// the rest (the legs' own dynamics with the torques held).
+  void linearize_split(double t, const ClosedLoopState& x, ClosedLoopJacobian& passive,
+                       ClosedLoopJacobian& feedback, ClosedLoopState& time_derivative) const noexcept;
 
   [[nodiscard]] ClosedLoopEvaluation evaluate(double t, const ClosedLoopState& x) const noexcept;
   /// The output row at (t, x); widens the regressor bounds along the run.

@@ -42,14 +42,16 @@ struct DenseStep {
 
 /// Counters of one integration (SCENARIO.md, summary.json).
 struct IntegratorStatistics {
-  long accepted_steps = 0;   ///< `steps`
-  long rejected_steps = 0;   ///< steps refused by error control
-  long rhs_evaluations = 0;  ///< calls of the system's right-hand side
+  long accepted_steps = 0;        ///< `steps`
+  long rejected_steps = 0;        ///< steps refused by error control
+  long rhs_evaluations = 0;       ///< calls of the system's right-hand side
+  long jacobian_evaluations = 0;  ///< calls of the system's linearization (implicit methods)
 
   IntegratorStatistics& operator+=(const IntegratorStatistics& other) noexcept {
     accepted_steps += other.accepted_steps;
     rejected_steps += other.rejected_steps;
     rhs_evaluations += other.rhs_evaluations;
+    jacobian_evaluations += other.jacobian_evaluations;
     return *this;
   }
 };

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "legsync/scenario/scenario.hpp"
 #include "legsync/sim/dense_step.hpp"
 #include "legsync/sim/output_row.hpp"
+#include "legsync/sim/stiffness_report.hpp"
 
 namespace legsync {
 
@@ -20,11 +22,15 @@ struct SimulationResult {
   RegressorBound master_regressor_bound;  ///< |Y|, |w| of the master along the run's rows
   RegressorBound slave_regressor_bound;   ///< the same for the slave
   std::vector<std::string> warnings;      ///< from validate()
+  /// The stiffness along the run, when SimulationOptions::stiffness_points > 0.
+  std::optional<StiffnessReport> stiffness;
 };
 
 struct SimulationOptions {
   /// Called after every accepted step with the time reached, s (for progress reports).
   std::function<void(double time)> progress;
+  /// When > 0, analyse the closed loop's stiffness at this many rows after the run.
+  int stiffness_points = 0;
 };
 
 /// The output times: 0, output_dt, 2 output_dt, ... and duration exactly as the last (when

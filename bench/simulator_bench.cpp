@@ -1,0 +1,131 @@
+// The simulator's costs under Google Benchmark: one evaluation of the closed loop's right-hand
+// side, of its analytic Jacobian and of one output row at states along the paper run, and a whole paper run
+// by every method of the integrator comparison (integrator_comparison.hpp) at the scenario's tolerances, with
+// its right-hand-side evaluations and steps as counters. `legsync bench` is the comparison itself, with the
+// errors against the reference.
+#include <benchmark/benchmark.h>
+
+#include <sstream>
+#include <vector>
+
+#include "integrator_comparison.hpp"
+#include "legsync/io/scenario_reader.hpp"
+#include "legsync/sim/closed_loop.hpp"
+#include "legsync/sim/simulate.hpp"
+
+namespace legsync::bench {
+namespace {
+
+/// The paper scenario, its checked path and 1000 states along its run (transient included).
+struct PaperFixture {
+  Scenario scenario = paper_scenario();
+  CircleTrajectory trajectory = make_trajectory(scenario);
+  std::vector<double> times;
+  std::vector<ClosedLoopState> states;
+
+  PaperFixture() {
+    const SimulationResult run = simulate(scenario);
+    const std::size_t stride = run.rows.size() / 1000;
+    for (std::size_t i = 0; i < run.rows.size(); i += stride) {
+      const OutputRow& r = run.rows[i];
+      ClosedLoopState x;
+      x << r.qm, r.dqm, r.qs, r.dqs;
+      times.push_back(r.t);
+      states.push_back(x);
+    }
+  }
+};
+
+const PaperFixture& paper() {
+  static const PaperFixture fixture;
+  return fixture;
+}
+
+void closed_loop_rhs(benchmark::State& state) {
+  const PaperFixture& f = paper();
+  ClosedLoop loop(f.scenario, f.trajectory, nullptr);
+  ClosedLoopState dxdt;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    loop(f.times[i], f.states[i], dxdt);
+    benchmark::DoNotOptimize(dxdt);
+    i = (i + 1) % f.states.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(closed_loop_rhs);
+
+void closed_loop_jacobian(benchmark::State& state) {
+  const PaperFixture& f = paper();
+  const ClosedLoop loop(f.scenario, f.trajectory, nullptr);
+  ClosedLoopJacobian J;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    loop.jacobian(f.times[i], f.states[i], J);
+    benchmark::DoNotOptimize(J);
+    i = (i + 1) % f.states.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(closed_loop_jacobian);
+
+/// One output row (what every method pays per output time, 15001 times in a paper run).
+void closed_loop_observe(benchmark::State& state) {
+  const PaperFixture& f = paper();
+  ClosedLoop loop(f.scenario, f.trajectory, nullptr);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    OutputRow row = loop.observe(f.times[i], f.states[i]);
+    benchmark::DoNotOptimize(row);
+    i = (i + 1) % f.states.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(closed_loop_observe);
+
+/// A whole paper run (15 s, rows every 1 ms) by one method at the scenario's tolerances.
+void paper_run(benchmark::State& state, const Method& method) {
+  const PaperFixture& f = paper();
+  MethodSettings settings;
+  if (method.fixed_step) {
+    settings.step = *method.fixed_step;
+  } else {
+    settings.rtol = *f.scenario.simulation.rtol;
+    settings.atol = *f.scenario.simulation.atol;
+    settings.max_step = f.scenario.simulation.max_step.value_or(0.0);
+  }
+  MethodRun last;
+  for (auto _ : state) {
+    last = MethodRun();  // the previous rows freed before the next run, as in `legsync bench`
+    last = method.run(f.scenario, f.trajectory, settings);
+    // The run's own clock, as `legsync bench` reports it: the closed loop, the solver's
+    // set-up, the integration and the rows, not the path check.
+    state.SetIterationTime(last.wall_time_s);
+    benchmark::DoNotOptimize(last.rows.data());
+  }
+  state.counters["rhs_evaluations"] = static_cast<double>(last.rhs_evaluations);
+  state.counters["jacobian_evaluations"] = static_cast<double>(last.jacobian_evaluations);
+  state.counters["steps"] = static_cast<double>(last.steps);
+  state.counters["rejected_steps"] = static_cast<double>(last.rejected_steps);
+}
+
+// One benchmark per comparison method, registered from the list itself.
+const bool kRegistered = [] {
+  static const std::vector<Method> methods = comparison_methods();
+  for (const Method& method : methods) {
+    std::string name = "paper_run/" + method.name;
+    if (method.fixed_step) {
+      std::ostringstream step;
+      step << "/h=" << *method.fixed_step;
+      name += step.str();
+    }
+    for (char& c : name) c = c == ' ' ? '_' : c;
+    benchmark::RegisterBenchmark(name.c_str(), paper_run, method)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace legsync::bench

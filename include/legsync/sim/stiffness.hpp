@@ -1,0 +1,32 @@
+// Stability as a diagnosis: how stiff the closed loop is, and the largest step a fixed-step
+// integrator, or the period a sampled controller, may take before it goes unstable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "legsync/scenario/scenario.hpp"
+#include "legsync/sim/output_row.hpp"
+#include "legsync/sim/stiffness_report.hpp"
+
+namespace legsync {
+
+class ClosedLoop;
+
+/// Along the desired path with both legs on their references (sigma = 0: inside the
+/// boundary layer, where the loop is stiffest), at `points` instants over the run; needs no
+/// simulation. The slave depends on the master but not the other way round, so the
+/// Jacobian is block-triangular and its eigenvalues are each leg's own: anti-phase has the
+/// same ones as phase, at shifted times, and is analysed as phase.
+[[nodiscard]] StiffnessReport stiffness_along_path(const Scenario& scenario, int points = 200);
+
+/// At (up to `points`) of the states of `rows`, with the run's own closed loop (whose
+/// history must still hold the run's past, for anti-phase).
+[[nodiscard]] StiffnessReport stiffness_at_rows(const ClosedLoop& loop, const std::vector<OutputRow>& rows,
+                                                int points, std::string where);
+
+/// Warnings for the scenario's own fixed step (rk4), naming the numbers; empty when fine.
+[[nodiscard]] std::vector<std::string> stability_warnings(const Scenario& scenario,
+                                                          const StiffnessReport& report);
+
+}  // namespace legsync
