@@ -28,6 +28,7 @@ option(LEGSYNC_BUILD_BENCH "Build the integrator comparison (legsync bench) and 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(legsync_warnings INTERFACE)
 target_compile_options(legsync_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -76,6 +76,9 @@ std::vector<Method> comparison_methods() {
       {"legsync rosenbrock23", legsync_integrator(IntegratorKind::rosenbrock23), std::nullopt, false,
        "legsync::simulate, L-stable Rosenbrock 2(3) (ode23s's formula) with ClosedLoop's analytic "
        "linearization, ode45's error norm"},
+      {"legsync rodas4", legsync_integrator(IntegratorKind::rodas4), std::nullopt, false,
+       "legsync::simulate, L-stable Rosenbrock 4(3) (Hairer-Wanner's RODAS) with ClosedLoop's analytic "
+       "linearization, ode45's error norm"},
       {"odeint dopri5", run_odeint_dopri5, std::nullopt, true,
        "make_dense_output(atol, rtol, max_step, runge_kutta_dopri5<std::array<double, 8>>()); error "
        "max_i |err_i| / (atol + rtol (|y_i| + h |dy_i/dt|)) <= 1"},

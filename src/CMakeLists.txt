@@ -35,7 +35,7 @@ set_target_properties(legsync PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAM
 target_include_directories(legsync PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(legsync PUBLIC cxx_std_20)
-target_link_libraries(legsync PUBLIC Eigen3::Eigen
+target_link_libraries(legsync PUBLIC Eigen3::Eigen Threads::Threads
                               PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                                       $<BUILD_INTERFACE:legsync_warnings>)
 target_compile_definitions(legsync PRIVATE LEGSYNC_VERSION="${PROJECT_VERSION}")

@@ -47,6 +47,7 @@
 #include "legsync/plot/jitter_histogram.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/runge_kutta4.hpp"
+#include "legsync/sim/stiffness.hpp"
 
 namespace legsync::cli {
 namespace {
@@ -437,6 +438,8 @@ int loop_command(const LoopOptions& options) {
       return kExitFailed;
     }
     prepare_output_folder(out, kLoopFiles);
+    if (!options.quiet)
+      print_warnings(controller_rate_warnings(stiffness_along_path(scenario), options.rate));
 
     // Everything the loop touches, sized now.
     Loop loop(scenario, *checked_path, options.rate, n, substeps);

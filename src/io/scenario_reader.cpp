@@ -261,7 +261,7 @@ Scenario parse_scenario(std::string_view text, std::string_view source) {
   sim_table.allow_only({"duration", "integrator", "rtol", "atol", "max_step", "step", "output_dt"});
   SimulationSettings sim;
   sim.duration = sim_table.number("duration");
-  const std::string integrator = sim_table.string("integrator", {"dopri5", "rk4", "rosenbrock23"});
+  const std::string integrator = sim_table.string("integrator", {"dopri5", "rk4", "rosenbrock23", "rodas4"});
   sim.integrator = *integrator_from_string(integrator);
   sim.rtol = sim_table.optional_number("rtol");
   sim.atol = sim_table.optional_number("atol");

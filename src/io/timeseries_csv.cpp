@@ -1,23 +1,33 @@
 #include "legsync/io/timeseries_csv.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <thread>
 
 #include "legsync/io/atomic_file.hpp"
 
 namespace legsync {
+namespace {
 
-std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
+std::string header_line() {
   std::string text;
-  // About 20 characters per number: reserve once, so the formatting never reallocates.
-  text.reserve((rows.size() + 1) * kTimeseriesColumns.size() * 24);
   for (std::size_t i = 0; i < kTimeseriesColumns.size(); ++i) {
     if (i > 0) text += ',';
     text += kTimeseriesColumns[i];
   }
   text += '\n';
+  return text;
+}
+
+/// Rows [begin, end) as CSV lines, every number the shortest decimal that reads back to the
+/// same double (std::to_chars).
+std::string format_rows(const OutputRow* begin, const OutputRow* end) {
+  std::string text;
+  // About 20 characters per number: reserve once, so the formatting never reallocates.
+  text.reserve(static_cast<std::size_t>(end - begin) * kTimeseriesColumns.size() * 24);
   char buffer[32];
-  for (const OutputRow& row : rows) {
-    const auto values = row_values(row);
+  for (const OutputRow* row = begin; row != end; ++row) {
+    const auto values = row_values(*row);
     for (std::size_t i = 0; i < values.size(); ++i) {
       if (i > 0) text += ',';
       // +0.0 for -0.0: the same value, and a cleaner file.
@@ -30,8 +40,38 @@ std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
   return text;
 }
 
+/// The header, then the rows in chunks formatted on all cores (shortest round-trip
+/// formatting costs about 70 ns a number: a long run's table would take longer to write
+/// than to simulate on one core). The chunks joined are the file, whatever the thread count.
+std::vector<std::string> format_parts(const std::vector<OutputRow>& rows) {
+  constexpr std::size_t kRowsPerThreadAtLeast = 4000;
+  const std::size_t threads = std::clamp<std::size_t>(
+      std::min<std::size_t>(std::thread::hardware_concurrency(), rows.size() / kRowsPerThreadAtLeast), 1, 16);
+  std::vector<std::string> parts(threads + 1);
+  parts[0] = header_line();
+  const OutputRow* data = rows.data();
+  const auto chunk = [&](std::size_t k) {
+    const std::size_t begin = rows.size() * k / threads, end = rows.size() * (k + 1) / threads;
+    parts[k + 1] = format_rows(data + begin, data + end);
+  };
+  std::vector<std::thread> workers;
+  for (std::size_t k = 1; k < threads; ++k) workers.emplace_back(chunk, k);
+  chunk(0);
+  for (std::thread& worker : workers) worker.join();
+  return parts;
+}
+
+}  // namespace
+
+std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
+  std::string text;
+  for (const std::string& part : format_parts(rows)) text += part;
+  return text;
+}
+
 void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows) {
-  write_file_atomically(path, format_timeseries_csv(rows));
+  const std::vector<std::string> parts = format_parts(rows);
+  write_file_atomically(path, std::span<const std::string>(parts));
 }
 
 }  // namespace legsync

@@ -37,11 +37,12 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const CircleTrajectory& traject
       history_(history) {}
 
 void ClosedLoop::master_dynamics(double t, const MasterState& xm, DesiredState& desired,
-                                 SlidingModeOutput& control, Vector2& acceleration) const noexcept {
+                                 SlidingModeOutput& control, Vector2& acceleration,
+                                 JointTrig& trig) const noexcept {
   const Vector2 q = xm.head<2>();
   const Vector2 dq = xm.tail<2>();
   desired = trajectory_.evaluate(t);
-  const JointTrig trig(q);
+  trig = JointTrig(q);
   control = sliding_mode_control(master_control_, master_leg_, trig, q, dq, desired.joints);
   acceleration = forward_dynamics(master_leg_, trig, dq, control.tau);
 }
@@ -58,7 +59,8 @@ JointReference ClosedLoop::delayed_master_reference(double t) const noexcept {
   const MasterState xm = history_->at(past);
   DesiredState desired;
   SlidingModeOutput control;
-  master_dynamics(past, xm, desired, control, reference.ddq);
+  JointTrig trig;
+  master_dynamics(past, xm, desired, control, reference.ddq, trig);
   reference.q = xm.head<2>();
   reference.dq = xm.tail<2>();
   return reference;
@@ -66,7 +68,7 @@ JointReference ClosedLoop::delayed_master_reference(double t) const noexcept {
 
 ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x) const noexcept {
   ClosedLoopEvaluation e;
-  master_dynamics(t, x.head<4>(), e.desired, e.master, e.master_acceleration);
+  master_dynamics(t, x.head<4>(), e.desired, e.master, e.master_acceleration, e.master_trig);
   if (mode_ == SyncMode::phase) {
     e.slave_reference.q = x.segment<2>(0);
     e.slave_reference.dq = x.segment<2>(2);
@@ -76,9 +78,9 @@ ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x) co
   }
   const Vector2 qs = x.segment<2>(4);
   const Vector2 dqs = x.segment<2>(6);
-  const JointTrig trig(qs);
-  e.slave = sliding_mode_control(slave_control_, slave_leg_, trig, qs, dqs, e.slave_reference);
-  e.slave_acceleration = forward_dynamics(slave_leg_, trig, dqs, e.slave.tau);
+  e.slave_trig = JointTrig(qs);
+  e.slave = sliding_mode_control(slave_control_, slave_leg_, e.slave_trig, qs, dqs, e.slave_reference);
+  e.slave_acceleration = forward_dynamics(slave_leg_, e.slave_trig, dqs, e.slave.tau);
   return e;
 }
 
@@ -101,20 +103,21 @@ OutputRow ClosedLoop::observe(double t, const ClosedLoopState& x) {
   row.em = e.master.error;
   row.es = e.slave.error;
   row.foot_d = e.desired.foot;
-  row.foot_m = forward_kinematics(master_leg_, row.qm);
-  row.foot_s = forward_kinematics(slave_leg_, row.qs);
+  row.foot_m = forward_kinematics(master_leg_, e.master_trig);
+  row.foot_s = forward_kinematics(slave_leg_, e.slave_trig);
   row.qrs = e.slave_reference.q;
 
   // Regressor bounds along the run, for eq. 28 gains "along a run" (legsync check).
   const auto include = [](RegressorBound& bound, const LegModel& leg, const SlidingModeParameters& c,
-                          const Vector2& q, const Vector2& dq, const JointReference& ref) {
+                          const JointTrig& trig, const Vector2& q, const Vector2& dq,
+                          const JointReference& ref) {
     const Vector2 error = ref.q - q;
     const Vector2 dq_r = ref.dq + c.lambda.cwiseProduct(error);
     const Vector2 ddq_r = ref.ddq + c.lambda.cwiseProduct(ref.dq - dq);
-    bound.include(regressor(leg, JointTrig(q), dq, dq_r, ddq_r));
+    bound.include(regressor(leg, trig, dq, dq_r, ddq_r));
   };
-  include(master_bound_, master_leg_, master_control_, row.qm, row.dqm, e.desired.joints);
-  include(slave_bound_, slave_leg_, slave_control_, row.qs, row.dqs, e.slave_reference);
+  include(master_bound_, master_leg_, master_control_, e.master_trig, row.qm, row.dqm, e.desired.joints);
+  include(slave_bound_, slave_leg_, slave_control_, e.slave_trig, row.qs, row.dqs, e.slave_reference);
   return row;
 }
 

@@ -5,6 +5,7 @@
 
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
+#include "legsync/sim/rodas4.hpp"
 #include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/runge_kutta4.hpp"
 #include "legsync/sim/stiffness.hpp"
@@ -81,6 +82,9 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
         break;
       case IntegratorKind::rosenbrock23:
         integrate_rosenbrock23<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
+        break;
+      case IntegratorKind::rodas4:
+        integrate_rodas4<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
         break;
       case IntegratorKind::rk4:
         integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);

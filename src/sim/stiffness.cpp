@@ -131,6 +131,22 @@ StiffnessReport stiffness_at_rows(const ClosedLoop& loop, const std::vector<Outp
   return analysis.report();
 }
 
+std::vector<std::string> controller_rate_warnings(const StiffnessReport& report, double rate_hz) {
+  std::vector<std::string> warnings;
+  const double period = 1.0 / rate_hz;
+  if (period > report.sampled_controller_max_period) {
+    std::ostringstream out;
+    out.precision(3);
+    out << "a controller at " << rate_hz << " Hz holds its torque for " << period * 1e3
+        << " ms, beyond the sampled loop's stability limit of " << report.sampled_controller_max_period * 1e3
+        << " ms " << report.where << " (fastest eigenvalue " << report.fastest_eigenvalue.real()
+        << " 1/s): it will chatter at its gain limit instead of sliding; run at least "
+        << 1.0 / report.sampled_controller_max_period << " Hz or lower k / boundary_layer";
+    warnings.push_back(out.str());
+  }
+  return warnings;
+}
+
 std::vector<std::string> stability_warnings(const Scenario& scenario, const StiffnessReport& report) {
   std::vector<std::string> warnings;
   const SimulationSettings& sim = scenario.simulation;

@@ -69,14 +69,29 @@ DesiredState CircleTrajectory::evaluate(double t) const noexcept {
   DesiredState state;
   Vector2 dx, ddx;
   path_.foot(t, state.foot, dx, ddx);
-  const InverseKinematicsResult ik = inverse_kinematics(leg_, state.foot, path_.knee, 0.0);
-  // The constructor has checked every sample: between samples ik stays valid.
+  // Inverse kinematics (MODEL.md) with the sines and cosines of q found algebraically, so
+  // that two atan2 calls are the only transcendental functions: c2 = D, s2 = b sqrt(1 - D^2),
+  // and q1 = phi - psi, phi the foot's angle, psi = atan2(l2 s2, l1 + l2 c2). The
+  // constructor has checked every sample, so D stays within [-1, 1] between samples.
+  const double l1 = leg_.l1(), l2 = leg_.l2();
+  const double r = state.foot.norm();
+  JointTrig trig;
+  trig.c2 = std::clamp((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2), -1.0, 1.0);
+  trig.s2 = (path_.knee >= 0 ? 1.0 : -1.0) * std::sqrt(1.0 - trig.c2 * trig.c2);
+  const double cos_phi = state.foot[0] / r, sin_phi = state.foot[1] / r;
+  const double a = l1 + l2 * trig.c2, b = l2 * trig.s2;
+  const double rho = std::sqrt(a * a + b * b);
+  const double cos_psi = a / rho, sin_psi = b / rho;
+  trig.c1 = cos_phi * cos_psi + sin_phi * sin_psi;
+  trig.s1 = sin_phi * cos_psi - cos_phi * sin_psi;
+  trig.s12 = trig.s1 * trig.c2 + trig.c1 * trig.s2;
+  trig.c12 = trig.c1 * trig.c2 - trig.s1 * trig.s2;
+  // q1 continuous along the path: the principal value moved next to the checked sample.
   const double index =
       std::clamp(std::round(t / sample_spacing_), 0.0, static_cast<double>(unwrapped_q1_.size() - 1));
   const double nearest = unwrapped_q1_[static_cast<std::size_t>(index)];
-  Vector2 q = ik.q;
+  Vector2 q(std::atan2(trig.s1, trig.c1), std::atan2(trig.s2, trig.c2));
   q[0] += 2.0 * std::numbers::pi * std::round((nearest - q[0]) / (2.0 * std::numbers::pi));
-  const JointTrig trig(q);
   const Matrix2 J_inverse = jacobian(leg_, trig).inverse();
   const Vector2 dq = J_inverse * dx;
   state.joints.q = q;

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 
 namespace legsync {
@@ -20,6 +22,8 @@ class OutputError : public std::runtime_error {
 /// page cache (a full disk is an error, not a truncated file), and renames it over `path`.
 /// Throws OutputError naming the file and the reason; leaves no temporary behind.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+/// The same for content in parts, written one after the other (no joined copy).
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::string> parts);
 
 /// Renames `from` over `to`, throwing OutputError on failure (and removing `from`).
 void commit_file(const std::filesystem::path& from, const std::filesystem::path& to);

@@ -28,6 +28,7 @@ enum class IntegratorKind {
   dopri5,        ///< adaptive Dormand-Prince 5(4), ode45's semantics
   rk4,           ///< classic fixed-step Runge-Kutta 4
   rosenbrock23,  ///< adaptive L-stable Rosenbrock 2(3), ode23s's formula: for stiff loops
+  rodas4,        ///< adaptive L-stable Rosenbrock 4(3), Hairer-Wanner's RODAS: stiff and tight
 };
 
 /// Whether the integrator chooses its own steps (needs rtol and atol).

@@ -41,6 +41,8 @@ struct ClosedLoopEvaluation {
   JointReference slave_reference;
   Vector2 master_acceleration;  ///< ddq_m, rad/s^2
   Vector2 slave_acceleration;   ///< ddq_s, rad/s^2
+  JointTrig master_trig;        ///< of q_m, computed once and shared
+  JointTrig slave_trig;         ///< of q_s
 };
 
 class ClosedLoop {
@@ -82,7 +84,7 @@ class ClosedLoop {
  private:
   /// The master's control and acceleration at (t, x_m).
   void master_dynamics(double t, const MasterState& xm, DesiredState& desired, SlidingModeOutput& control,
-                       Vector2& acceleration) const noexcept;
+                       Vector2& acceleration, JointTrig& trig) const noexcept;
   [[nodiscard]] JointReference delayed_master_reference(double t) const noexcept;
 
   const CircleTrajectory& trajectory_;

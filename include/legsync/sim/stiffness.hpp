@@ -25,6 +25,11 @@ class ClosedLoop;
 [[nodiscard]] StiffnessReport stiffness_at_rows(const ClosedLoop& loop, const std::vector<OutputRow>& rows,
                                                 int points, std::string where);
 
+/// A warning when a controller sampled at `rate_hz` (zero-order hold) is slower than the
+/// report's stability limit, naming the numbers; empty when fine.
+[[nodiscard]] std::vector<std::string> controller_rate_warnings(const StiffnessReport& report,
+                                                                double rate_hz);
+
 /// Warnings for the scenario's own fixed step (rk4), naming the numbers; empty when fine.
 [[nodiscard]] std::vector<std::string> stability_warnings(const Scenario& scenario,
                                                           const StiffnessReport& report);
