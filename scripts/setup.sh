@@ -9,7 +9,7 @@ packages=(
   libtomlplusplus-dev       # scenario files (TOML)
   libcli11-dev              # the command line
   nlohmann-json3-dev        # summary.json
-  gnuplot-nox               # the figures
+  gnuplot-nox fonts-dejavu-core  # the figures (and a font for their text)
   libgtest-dev              # the tests
   libmujoco-dev libqhull-dev  # the independent physics engine the tests compare against
                               # (MuJoCo's CMake package names qhull's headers)

@@ -24,6 +24,13 @@ MasterState MasterHistory::at(double t) const noexcept {
   return step(std::clamp(t, step.t0, step.t1()));
 }
 
+void MasterHistory::discard_before(double t) {
+  const auto first_kept =
+      std::find_if(steps_.begin(), steps_.end(), [t](const DenseStep<4>& step) { return step.t1() >= t; });
+  steps_.erase(steps_.begin(), first_kept);
+  cursor_ = 0;
+}
+
 ClosedLoop::ClosedLoop(const Scenario& scenario, const CircleTrajectory& trajectory,
                        const MasterHistory* history)
     : trajectory_(trajectory),

@@ -22,6 +22,8 @@ std::vector<double> output_times(double duration, double output_dt) {
 }
 
 SimulationResult simulate(const Scenario& scenario, const SimulationOptions& options) {
+  // A bound on the work of one run: a discontinuous law (`sign` switching) at a tight
+  // tolerance can make an adaptive method take ever smaller steps without end.
   SimulationResult result;
   result.warnings = validate_settings(scenario);
   const CircleTrajectory trajectory = make_trajectory(scenario);
@@ -72,10 +74,13 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     adaptive.atol = *sim.atol;
     // ode45's default, a tenth of the whole run (not of a segment).
     adaptive.max_step = sim.max_step ? *sim.max_step : 0.1 * duration;
+    adaptive.max_steps = kMaxStepsPerRun;
   }
   for (std::size_t s = 0; s + 1 < boundaries.size(); ++s) {
     const double t0 = boundaries[s];
     const double t1 = boundaries[s + 1];
+    // This segment reads the master back to t0 - delay at the earliest.
+    if (anti_phase) history.discard_before(t0 - result.delay);
     switch (sim.integrator) {
       case IntegratorKind::dopri5:
         integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);

@@ -231,3 +231,31 @@ TEST(DormandPrince, MaxStepIsRespected) {
 
 }  // namespace
 }  // namespace legsync
+
+namespace legsync {
+namespace {
+
+TEST(DormandPrince, StepBudgetStopsARunawayIntegration) {
+  // y' = -sign(y): a sliding mode at y = 0 that an explicit method can only chatter across,
+  // at ever smaller steps under a tight tolerance.
+  auto chatter = [](double, const StateVector<1>& y, StateVector<1>& dy) {
+    dy[0] = y[0] > 0.0 ? -1.0 : (y[0] < 0.0 ? 1.0 : 0.0);
+  };
+  StateVector<1> y(0.5);
+  IntegratorStatistics stats;
+  AdaptiveOptions options;
+  options.rtol = 1e-12;
+  options.atol = 1e-14;
+  options.max_steps = 2000;
+  try {
+    integrate_dopri5<1>(chatter, y, 0.0, 10.0, options, stats, [](const DenseStep<1>&) {});
+    FAIL() << "the budget did not stop the run";
+  } catch (const IntegrationError& error) {
+    EXPECT_NE(std::string(error.what()).find("gave up after 2000 accepted steps"), std::string::npos)
+        << error.what();
+    EXPECT_GT(error.time(), 0.4);  // it reached the sliding point before it stalled
+  }
+}
+
+}  // namespace
+}  // namespace legsync

@@ -92,3 +92,26 @@ TEST(PaperScenarioAntiPhase, ReferenceIsTheInitialPostureUntilTheDelayThenTheDel
 
 }  // namespace
 }  // namespace legsync
+
+namespace legsync {
+namespace {
+
+TEST(MasterHistory, KeepsOnlyWhatTheDelayedReferenceCanReach) {
+  MasterHistory history;
+  DenseStep<8> step;
+  step.h = 0.5;
+  step.y0.setZero();
+  step.r1.setConstant(0.1);
+  step.r2.setZero();
+  step.r3.setZero();
+  step.r4.setZero();
+  for (int k = 0; k < 20; ++k, step.t0 += step.h) history.append(step);  // [0, 10]
+  EXPECT_EQ(history.size(), 20u);
+  history.discard_before(4.2);  // the step [4.0, 4.5] still reaches past 4.2
+  EXPECT_EQ(history.size(), 12u);
+  EXPECT_NEAR(history.at(4.25)[0], 0.05, 1e-15);
+  EXPECT_NEAR(history.at(9.4)[0], 0.08, 1e-15);  // y0 + theta r1 at theta = 0.8
+}
+
+}  // namespace
+}  // namespace legsync

@@ -27,6 +27,10 @@ class MasterHistory {
   /// x_m(t) for t within the recorded steps (clamped to them).
   [[nodiscard]] MasterState at(double t) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return steps_.empty(); }
+  [[nodiscard]] std::size_t size() const noexcept { return steps_.size(); }
+  /// Drops the steps that end before `t`: the delayed reference never looks further back
+  /// than one delay, so a long run keeps about two delays of history, not the whole run.
+  void discard_before(double t);
 
  private:
   std::vector<DenseStep<4>> steps_;

@@ -85,7 +85,22 @@ struct AdaptiveOptions {
   double max_step = 0.0;
   /// First step, s; 0 means ode45's estimate from f(t0, y0).
   double initial_step = 0.0;
+  /// Accepted steps before the integration gives up (IntegrationError), counted over the
+  /// statistics passed in; 0 means no limit.
+  long max_steps = 0;
 };
+
+/// Throws IntegrationError when `stats` has reached `options.max_steps`.
+template <class Vector>
+void check_step_budget(const AdaptiveOptions& options, const IntegratorStatistics& stats, double t,
+                       const Vector& y) {
+  if (options.max_steps > 0 && stats.accepted_steps >= options.max_steps) {
+    throw_integration_error("gave up after " + std::to_string(stats.accepted_steps) +
+                                " accepted steps (the step size collapsed: a discontinuous law such as "
+                                "`sign` switching at a tight tolerance? try saturation or a looser rtol)",
+                            t, y);
+  }
+}
 
 /// ode45's error norm: max_i |error_i| / max(rtol max(|y_i|, |y1_i|), atol).
 template <int N>
@@ -162,6 +177,7 @@ void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end
     t = last ? t_end : t + h;
     y = step.y1;
     k1 = step.k7;
+    check_step_budget(options, stats, t, y);
     if (!k1.allFinite()) throw_integration_error("the state's derivative stopped being finite", t, y);
     on_step(static_cast<const DenseStep<N>&>(dense));
     if (!failed_before) {

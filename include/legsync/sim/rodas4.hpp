@@ -169,6 +169,7 @@ void integrate_rodas4(System& system, StateVector<N>& y, double t0, double t_end
     ++stats.accepted_steps;
     t = last ? t_end : t + h;
     y = step.y1;
+    check_step_budget(options, stats, t, y);
     if (!y.allFinite()) throw_integration_error("the state stopped being finite", t, y);
     on_step(static_cast<const DenseStep<N>&>(dense));
     if (!failed_before) {

@@ -135,6 +135,7 @@ void integrate_rosenbrock23(System& system, StateVector<N>& y, double t0, double
     t = last ? t_end : t + h;
     y = step.y1;
     f0 = step.f1;
+    check_step_budget(options, stats, t, y);
     if (!f0.allFinite()) throw_integration_error("the state's derivative stopped being finite", t, y);
     on_step(static_cast<const DenseStep<N>&>(dense));
     if (!failed_before) {

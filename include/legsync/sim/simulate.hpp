@@ -33,6 +33,9 @@ struct SimulationOptions {
   int stiffness_points = 0;
 };
 
+/// The most accepted steps an adaptive run may take before it is stopped as a failure.
+inline constexpr long kMaxStepsPerRun = 50'000'000;
+
 /// The output times: 0, output_dt, 2 output_dt, ... and duration exactly as the last (when
 /// duration is not a whole multiple of output_dt, the last interval is shorter).
 [[nodiscard]] std::vector<double> output_times(double duration, double output_dt);
