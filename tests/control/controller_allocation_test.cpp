@@ -3,48 +3,19 @@
 // zero, with both gains and every switching function, non-finite inputs included.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <limits>
-#include <new>
 
+#include "../common/allocation_counter.hpp"
 #include "../common/legs.hpp"
 #include "legsync/control/controller.hpp"
 #include "legsync/io/scenario_reader.hpp"
 
-namespace {
-std::atomic<long> allocations{0};
-int* volatile escaped = nullptr;  // keeps the control allocation from being optimized away
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace legsync {
 namespace {
 
-template <class Work>
-long allocations_during(Work&& work) {
-  const long before = allocations.load();
-  work();
-  return allocations.load() - before;
-}
-
 TEST(ControllerNoAllocation, TheCounterCounts) {
   // The control for the tests below: an allocation is seen.
-  EXPECT_GE(allocations_during([] {
-              escaped = new int(3);
-              delete escaped;
-            }),
-            1);
+  EXPECT_GE(test::control_allocations(), 1);
 }
 
 TEST(ControllerNoAllocation, TenThousandUpdatesOfEachKind) {
@@ -70,7 +41,7 @@ TEST(ControllerNoAllocation, TenThousandUpdatesOfEachKind) {
   Vector2 sum = Vector2::Zero();
   long saturated = 0, ok = 0, non_finite = 0;
   for (const SlidingModeController& controller : controllers) {
-    const long count = allocations_during([&] {
+    const long count = test::allocations_during([&] {
       for (int i = 0; i < 10000; ++i) {
         // Inside and outside the boundary layer, and every 100th input not finite.
         MeasuredJointState state{{-1.5 + 1e-5 * i, 1.6 - 2e-6 * i}, {0.01 * (i % 7), -0.02}};

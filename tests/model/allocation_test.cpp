@@ -2,56 +2,26 @@
 // global operator new (this test binary's own) around ten thousand evaluations must see zero.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../common/allocation_counter.hpp"
 #include "../common/legs.hpp"
 #include "legsync/control/sliding_mode.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/model/leg_data.hpp"
 #include "legsync/sim/closed_loop.hpp"
 
-namespace {
-std::atomic<long> allocations{0};
-int* volatile escaped = nullptr;  // keeps the control allocation from being optimized away
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace legsync {
 namespace {
 
-template <class Work>
-long allocations_during(Work&& work) {
-  const long before = allocations.load();
-  work();
-  return allocations.load() - before;
-}
-
 TEST(NoAllocation, TheCounterCounts) {
   // The control for the tests below: an allocation is seen.
-  EXPECT_GE(allocations_during([] {
-              escaped = new int(3);
-              delete escaped;
-            }),
-            1);
+  EXPECT_GE(test::control_allocations(), 1);
 }
 
 TEST(NoAllocation, ModelAndWorkspace) {
   const LegModel leg = LegModel::from_physical(test::paper_master(0.3));
   LegData data;
   Vector2 sum = Vector2::Zero();
-  const long count = allocations_during([&] {
+  const long count = test::allocations_during([&] {
     for (int i = 0; i < 10000; ++i) {
       const Vector2 q(-1.2 + 1e-4 * i, 0.9), dq(0.7, -1.3), ddq(2.5, -1.5);
       sum += inverse_dynamics(leg, q, dq, ddq) + forward_dynamics(leg, q, dq, sum * 1e-9);
@@ -76,7 +46,7 @@ TEST(NoAllocation, SlidingModeControlBothGains) {
   JointReference reference;
   reference.q = {-1.5, 1.6};
   Vector2 sum = Vector2::Zero();
-  const long count = allocations_during([&] {
+  const long count = test::allocations_during([&] {
     for (int i = 0; i < 10000; ++i) {
       const Vector2 q(-1.5 + 1e-5 * i, 1.6), dq(0.01, -0.02);
       sum += sliding_mode_control(constant, leg, q, dq, reference).tau;
@@ -103,7 +73,7 @@ TEST(NoAllocation, ClosedLoopRightHandSideInPhaseAndAntiPhase) {
     for (int k = 0; k < 100; ++k, step.t0 += step.h) history.append(step);
     ClosedLoop loop(scenario, trajectory, &history);
     ClosedLoopState x = step.y0, dx;
-    const long count = allocations_during([&] {
+    const long count = test::allocations_during([&] {
       for (int i = 0; i < 10000; ++i) loop(5.0 + 1e-3 * i, x, dx);
     });
     EXPECT_EQ(count, 0) << to_string(mode);

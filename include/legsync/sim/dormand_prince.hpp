@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "legsync/sim/dense_step.hpp"
 #include "legsync/sim/integration_error.hpp"
@@ -110,41 +112,46 @@ template <int N>
   return (error.cwiseAbs().array() / scale.array()).maxCoeff();
 }
 
-/// Integrates y' = system(t, y) from t0 to t_end (> t0) with Dormand-Prince 5(4), calling
-/// on_step(const DenseStep<N>&) after every accepted step. y holds y(t0) on entry and
-/// y(t_end) on return; the last step ends at t_end exactly. Throws IntegrationError with the
-/// time and state when the state or its derivative stops being finite, or when the step
-/// would fall below 16 eps |t| (ode45's limit).
-template <int N, class System, class Observer>
-void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end,
-                      const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
-  constexpr double kPower = 1.0 / 5.0;
+/// The step-size driver shared by the adaptive methods (dopri5, rosenbrock23, rodas4), with
+/// ode45's rules: the first step from f(t0, y0); a step is accepted when the error norm is
+/// <= 1; after a first rejection the step shrinks by max(min_shrink, 0.8 err^-p), after
+/// more by half; after an accepted step with no rejection it grows by 1 / (1.25 err^p), at
+/// most 5x; a step that nearly reaches t_end is stretched to land on it. `Method` supplies:
+///   static constexpr double error_exponent (p) and min_shrink;
+///   start(system, t0, y0, stats): f(t0, y0), available as derivative();
+///   prepare(system, t, y, stats): once per step, before its attempts (e.g. a Jacobian);
+///   attempt(system, t, y, h, dense, stats) -> error norm, its solution in solution();
+///   accept(): the accepted attempt becomes the new start (derivative() at it, when known).
+/// Throws IntegrationError with the time and state on a non-finite state, a step below
+/// 16 eps |t| (ode45's limit), or more than options.max_steps accepted steps.
+template <int N, class Method, class System, class Observer>
+void integrate_adaptive(Method& method, System& system, StateVector<N>& y, double t0, double t_end,
+                        const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
+  const double power = Method::error_exponent;
   const double span = t_end - t0;
   const double max_step = options.max_step > 0.0 ? std::min(options.max_step, span) : 0.1 * span;
-  StateVector<N> k1;
-  system(t0, y, k1);
-  ++stats.rhs_evaluations;
-  if (!k1.allFinite() || !y.allFinite())
+  method.start(system, t0, y, stats);
+  if (!method.derivative().allFinite() || !y.allFinite()) {
     throw_integration_error("the initial state or its derivative is not finite", t0, y);
-
+  }
   double t = t0;
   double h = options.initial_step;
   if (h <= 0.0) {
     // ode45's first step: rh bounds the relative rate of change of y.
     const double threshold = options.atol / options.rtol;
-    const double rh = (k1.cwiseAbs().array() / y.cwiseAbs().cwiseMax(threshold).array()).maxCoeff() /
-                      (0.8 * std::pow(options.rtol, kPower));
+    const double rh =
+        (method.derivative().cwiseAbs().array() / y.cwiseAbs().cwiseMax(threshold).array()).maxCoeff() /
+        (0.8 * std::pow(options.rtol, power));
     h = max_step;
     if (h * rh > 1.0) h = 1.0 / rh;
   }
   h = std::min(h, max_step);
 
-  Dopri5Step<N> step;
   DenseStep<N> dense;
   while (t < t_end) {
+    method.prepare(system, t, y, stats);
     const double h_min = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(t);
     h = std::max(h, h_min);
-    // Stretch a step that nearly reaches the end, as ode45 does, to land on t_end exactly.
     bool last = false;
     if (1.1 * h >= t_end - t) {
       h = t_end - t;
@@ -153,12 +160,11 @@ void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end
     bool failed_before = false;
     double error_norm = 0.0;
     for (;;) {
-      dopri5_step(system, t, y, k1, h, step, &dense, stats);
-      error_norm = dopri5_error_norm(y, step.y1, step.error, options);
+      error_norm = method.attempt(system, t, y, h, dense, stats, options);
       if (error_norm <= 1.0) break;  // also false for NaN: a non-finite step is refused
       ++stats.rejected_steps;
       if (h <= h_min) {
-        throw_integration_error(step.y1.allFinite()
+        throw_integration_error(method.solution().allFinite()
                                     ? "step size underflow: the tolerances cannot be met with a step "
                                       "above 16 eps |t|"
                                     : "the state stopped being finite (the step size fell to 16 eps |t| "
@@ -167,7 +173,7 @@ void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end
       }
       last = false;
       if (!failed_before && std::isfinite(error_norm)) {
-        h = std::max(h_min, h * std::max(0.1, 0.8 * std::pow(error_norm, -kPower)));
+        h = std::max(h_min, h * std::max(Method::min_shrink, 0.8 * std::pow(error_norm, -power)));
       } else {
         h = std::max(h_min, 0.5 * h);
       }
@@ -175,17 +181,59 @@ void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end
     }
     ++stats.accepted_steps;
     t = last ? t_end : t + h;
-    y = step.y1;
-    k1 = step.k7;
+    y = method.solution();
+    method.accept();
     check_step_budget(options, stats, t, y);
-    if (!k1.allFinite()) throw_integration_error("the state's derivative stopped being finite", t, y);
+    if (!y.allFinite() || !method.derivative().allFinite()) {
+      throw_integration_error("the state or its derivative stopped being finite", t, y);
+    }
     on_step(static_cast<const DenseStep<N>&>(dense));
     if (!failed_before) {
-      const double growth = 1.25 * std::pow(error_norm, kPower);
+      const double growth = 1.25 * std::pow(error_norm, power);
       h = growth > 0.2 ? h / growth : 5.0 * h;
     }
     h = std::min(h, max_step);
   }
+}
+
+/// Dormand-Prince 5(4) as a Method of integrate_adaptive: FSAL, six evaluations a step.
+template <int N>
+class Dopri5Method {
+ public:
+  static constexpr double error_exponent = 1.0 / 5.0;
+  static constexpr double min_shrink = 0.1;
+
+  template <class System>
+  void start(System& system, double t, const StateVector<N>& y, IntegratorStatistics& stats) {
+    system(t, y, k1_);
+    ++stats.rhs_evaluations;
+  }
+  template <class System>
+  void prepare(System&, double, const StateVector<N>&, IntegratorStatistics&) {}
+  template <class System>
+  double attempt(System& system, double t, const StateVector<N>& y, double h, DenseStep<N>& dense,
+                 IntegratorStatistics& stats, const AdaptiveOptions& options) {
+    dopri5_step(system, t, y, k1_, h, step_, &dense, stats);
+    return dopri5_error_norm(y, step_.y1, step_.error, options);
+  }
+  void accept() { k1_ = step_.k7; }
+  [[nodiscard]] const StateVector<N>& solution() const { return step_.y1; }
+  [[nodiscard]] const StateVector<N>& derivative() const { return k1_; }
+
+ private:
+  StateVector<N> k1_;
+  Dopri5Step<N> step_;
+};
+
+/// Integrates y' = system(t, y) from t0 to t_end (> t0) with Dormand-Prince 5(4), calling
+/// on_step(const DenseStep<N>&) after every accepted step. y holds y(t0) on entry and
+/// y(t_end) on return; the last step ends at t_end exactly. Step control and failures as
+/// integrate_adaptive.
+template <int N, class System, class Observer>
+void integrate_dopri5(System& system, StateVector<N>& y, double t0, double t_end,
+                      const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
+  Dopri5Method<N> method;
+  integrate_adaptive<N>(method, system, y, t0, t_end, options, stats, std::forward<Observer>(on_step));
 }
 
 }  // namespace legsync

@@ -96,88 +96,55 @@ void rodas4_step(System& system, double t, const StateVector<N>& y, const StateV
   }
 }
 
+/// RODAS as a Method of integrate_adaptive: f and the Jacobian at the start of every step
+/// (the last stage is not at the new point, so there is no FSAL), six evaluations a step.
+template <int N>
+class Rodas4Method {
+ public:
+  static constexpr double error_exponent = 1.0 / 4.0;
+  static constexpr double min_shrink = 0.1;
+
+  template <class System>
+  void start(System& system, double t, const StateVector<N>& y, IntegratorStatistics& stats) {
+    system(t, y, f0_);
+    ++stats.rhs_evaluations;
+    have_f0_ = true;
+  }
+  template <class System>
+  void prepare(System& system, double t, const StateVector<N>& y, IntegratorStatistics& stats) {
+    if (!have_f0_) {
+      system(t, y, f0_);
+      ++stats.rhs_evaluations;
+    }
+    system.linearize(t, y, J_, T_);
+    ++stats.jacobian_evaluations;
+  }
+  template <class System>
+  double attempt(System& system, double t, const StateVector<N>& y, double h, DenseStep<N>& dense,
+                 IntegratorStatistics& stats, const AdaptiveOptions& options) {
+    rodas4_step<N>(system, t, y, f0_, J_, T_, h, step_, &dense, stats);
+    return dopri5_error_norm(y, step_.y1, step_.error, options);
+  }
+  void accept() { have_f0_ = false; }
+  [[nodiscard]] const StateVector<N>& solution() const { return step_.y1; }
+  /// f at the last start (after accept(), the new point's f is computed by prepare()).
+  [[nodiscard]] const StateVector<N>& derivative() const { return f0_; }
+
+ private:
+  StateVector<N> f0_, T_;
+  Eigen::Matrix<double, N, N> J_;
+  Rodas4Step<N> step_;
+  bool have_f0_ = false;
+};
+
 /// Integrates y' = system(t, y) from t0 to t_end with RODAS, calling
 /// on_step(const DenseStep<N>&) after every accepted step. The system also provides
-/// `linearize(t, y, J, T)`. Error control, step rules and failures as integrate_dopri5
-/// (exponent 1/4).
+/// `linearize(t, y, J, T)`. Step control and failures as integrate_adaptive.
 template <int N, class System, class Observer>
 void integrate_rodas4(System& system, StateVector<N>& y, double t0, double t_end,
                       const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
-  constexpr double kPower = 1.0 / 4.0;
-  const double span = t_end - t0;
-  const double max_step = options.max_step > 0.0 ? std::min(options.max_step, span) : 0.1 * span;
-  StateVector<N> f0;
-  system(t0, y, f0);
-  ++stats.rhs_evaluations;
-  if (!f0.allFinite() || !y.allFinite()) {
-    throw_integration_error("the initial state or its derivative is not finite", t0, y);
-  }
-  double t = t0;
-  double h = options.initial_step;
-  if (h <= 0.0) {
-    const double threshold = options.atol / options.rtol;
-    const double rh = (f0.cwiseAbs().array() / y.cwiseAbs().cwiseMax(threshold).array()).maxCoeff() /
-                      (0.8 * std::pow(options.rtol, kPower));
-    h = max_step;
-    if (h * rh > 1.0) h = 1.0 / rh;
-  }
-  h = std::min(h, max_step);
-
-  Eigen::Matrix<double, N, N> J;
-  StateVector<N> T;
-  Rodas4Step<N> step;
-  DenseStep<N> dense;
-  bool first = true;
-  while (t < t_end) {
-    if (!first) {
-      system(t, y, f0);  // not stiffly FSAL: the last stage is not at y1
-      ++stats.rhs_evaluations;
-    }
-    first = false;
-    system.linearize(t, y, J, T);
-    ++stats.jacobian_evaluations;
-    const double h_min = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(t);
-    h = std::max(h, h_min);
-    bool last = false;
-    if (1.1 * h >= t_end - t) {
-      h = t_end - t;
-      last = true;
-    }
-    bool failed_before = false;
-    double error_norm = 0.0;
-    for (;;) {
-      rodas4_step<N>(system, t, y, f0, J, T, h, step, &dense, stats);
-      error_norm = dopri5_error_norm(y, step.y1, step.error, options);
-      if (error_norm <= 1.0) break;  // false for NaN too
-      ++stats.rejected_steps;
-      if (h <= h_min) {
-        throw_integration_error(step.y1.allFinite()
-                                    ? "step size underflow: the tolerances cannot be met with a step "
-                                      "above 16 eps |t|"
-                                    : "the state stopped being finite (the step size fell to 16 eps |t| "
-                                      "without a finite step)",
-                                t, y);
-      }
-      last = false;
-      if (!failed_before && std::isfinite(error_norm)) {
-        h = std::max(h_min, h * std::max(0.1, 0.8 * std::pow(error_norm, -kPower)));
-      } else {
-        h = std::max(h_min, 0.5 * h);
-      }
-      failed_before = true;
-    }
-    ++stats.accepted_steps;
-    t = last ? t_end : t + h;
-    y = step.y1;
-    check_step_budget(options, stats, t, y);
-    if (!y.allFinite()) throw_integration_error("the state stopped being finite", t, y);
-    on_step(static_cast<const DenseStep<N>&>(dense));
-    if (!failed_before) {
-      const double growth = 1.25 * std::pow(error_norm, kPower);
-      h = growth > 0.2 ? h / growth : 5.0 * h;
-    }
-    h = std::min(h, max_step);
-  }
+  Rodas4Method<N> method;
+  integrate_adaptive<N>(method, system, y, t0, t_end, options, stats, std::forward<Observer>(on_step));
 }
 
 }  // namespace legsync

@@ -66,84 +66,50 @@ void rosenbrock23_step(System& system, double t, const StateVector<N>& y, const 
   }
 }
 
+/// The Rosenbrock 2(3) method as a Method of integrate_adaptive: the Jacobian once per step
+/// (reused after a rejection), FSAL, two evaluations a step; ode23s's exponent 1/3 and its
+/// smallest shrink, 0.5.
+template <int N>
+class Rosenbrock23Method {
+ public:
+  static constexpr double error_exponent = 1.0 / 3.0;
+  static constexpr double min_shrink = 0.5;
+
+  template <class System>
+  void start(System& system, double t, const StateVector<N>& y, IntegratorStatistics& stats) {
+    system(t, y, f0_);
+    ++stats.rhs_evaluations;
+  }
+  template <class System>
+  void prepare(System& system, double t, const StateVector<N>& y, IntegratorStatistics& stats) {
+    system.linearize(t, y, J_, T_);
+    ++stats.jacobian_evaluations;
+  }
+  template <class System>
+  double attempt(System& system, double t, const StateVector<N>& y, double h, DenseStep<N>& dense,
+                 IntegratorStatistics& stats, const AdaptiveOptions& options) {
+    rosenbrock23_step<N>(system, t, y, f0_, J_, T_, h, step_, &dense, stats);
+    return dopri5_error_norm(y, step_.y1, step_.error, options);
+  }
+  void accept() { f0_ = step_.f1; }
+  [[nodiscard]] const StateVector<N>& solution() const { return step_.y1; }
+  [[nodiscard]] const StateVector<N>& derivative() const { return f0_; }
+
+ private:
+  StateVector<N> f0_, T_;
+  Eigen::Matrix<double, N, N> J_;
+  Rosenbrock23Step<N> step_;
+};
+
 /// Integrates y' = system(t, y) from t0 to t_end with the Rosenbrock 2(3) method, calling
 /// on_step(const DenseStep<N>&) after every accepted step. The system also provides
-/// `linearize(t, y, J, T)` (the Jacobian df/dy and the time derivative df/dt), evaluated
-/// once per accepted step and reused after a rejection. Error control, step-size rules and
-/// failures as integrate_dopri5 (ode23s's exponent 1/3 in place of 1/5).
+/// `linearize(t, y, J, T)` (the Jacobian df/dy and the time derivative df/dt). Step control
+/// and failures as integrate_adaptive.
 template <int N, class System, class Observer>
 void integrate_rosenbrock23(System& system, StateVector<N>& y, double t0, double t_end,
                             const AdaptiveOptions& options, IntegratorStatistics& stats, Observer&& on_step) {
-  constexpr double kPower = 1.0 / 3.0;
-  const double span = t_end - t0;
-  const double max_step = options.max_step > 0.0 ? std::min(options.max_step, span) : 0.1 * span;
-  StateVector<N> f0;
-  system(t0, y, f0);
-  ++stats.rhs_evaluations;
-  if (!f0.allFinite() || !y.allFinite()) {
-    throw_integration_error("the initial state or its derivative is not finite", t0, y);
-  }
-  double t = t0;
-  double h = options.initial_step;
-  if (h <= 0.0) {
-    const double threshold = options.atol / options.rtol;
-    const double rh = (f0.cwiseAbs().array() / y.cwiseAbs().cwiseMax(threshold).array()).maxCoeff() /
-                      (0.8 * std::pow(options.rtol, kPower));
-    h = max_step;
-    if (h * rh > 1.0) h = 1.0 / rh;
-  }
-  h = std::min(h, max_step);
-
-  Eigen::Matrix<double, N, N> J;
-  StateVector<N> T;
-  Rosenbrock23Step<N> step;
-  DenseStep<N> dense;
-  while (t < t_end) {
-    system.linearize(t, y, J, T);
-    ++stats.jacobian_evaluations;
-    const double h_min = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(t);
-    h = std::max(h, h_min);
-    bool last = false;
-    if (1.1 * h >= t_end - t) {
-      h = t_end - t;
-      last = true;
-    }
-    bool failed_before = false;
-    double error_norm = 0.0;
-    for (;;) {
-      rosenbrock23_step<N>(system, t, y, f0, J, T, h, step, &dense, stats);
-      error_norm = dopri5_error_norm(y, step.y1, step.error, options);
-      if (error_norm <= 1.0) break;  // false for NaN too
-      ++stats.rejected_steps;
-      if (h <= h_min) {
-        throw_integration_error(step.y1.allFinite()
-                                    ? "step size underflow: the tolerances cannot be met with a step "
-                                      "above 16 eps |t|"
-                                    : "the state stopped being finite (the step size fell to 16 eps |t| "
-                                      "without a finite step)",
-                                t, y);
-      }
-      last = false;
-      if (!failed_before && std::isfinite(error_norm)) {
-        h = std::max(h_min, h * std::max(0.5, 0.8 * std::pow(error_norm, -kPower)));
-      } else {
-        h = std::max(h_min, 0.5 * h);
-      }
-      failed_before = true;
-    }
-    ++stats.accepted_steps;
-    t = last ? t_end : t + h;
-    y = step.y1;
-    f0 = step.f1;
-    check_step_budget(options, stats, t, y);
-    if (!f0.allFinite()) throw_integration_error("the state's derivative stopped being finite", t, y);
-    on_step(static_cast<const DenseStep<N>&>(dense));
-    if (!failed_before) {
-      const double growth = 1.25 * std::pow(error_norm, kPower);
-      h = growth > 0.2 ? h / growth : 5.0 * h;
-    }
-    h = std::min(h, max_step);
-  }
+  Rosenbrock23Method<N> method;
+  integrate_adaptive<N>(method, system, y, t0, t_end, options, stats, std::forward<Observer>(on_step));
 }
 
 }  // namespace legsync
