@@ -30,7 +30,9 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   if (scenario.simulation.integrator == IntegratorKind::rk4) {
     // A fixed step beyond the stability limit does not always blow up: the saturation keeps
     // the state bounded and the slave silently chatters. Say so before the run.
-    for (std::string& warning : stability_warnings(scenario, stiffness_along_path(scenario))) {
+    // Eigenvalues only (no sampled-controller analysis): a few milliseconds before the run.
+    for (std::string& warning :
+         stability_warnings(scenario, stiffness_along_path(scenario, 200, /*sampled_controller=*/false))) {
       result.warnings.push_back(std::move(warning));
     }
   }

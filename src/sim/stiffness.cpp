@@ -64,7 +64,8 @@ double largest_stable_period(const ClosedLoopJacobian& A, const ClosedLoopJacobi
 
 class Analysis {
  public:
-  Analysis(const ClosedLoop& loop, std::string where) : loop_(loop) {
+  Analysis(const ClosedLoop& loop, std::string where, bool sampled_controller = true)
+      : loop_(loop), sampled_controller_(sampled_controller) {
     report_.where = std::move(where);
     report_.rk4_max_step = report_.euler_max_step = report_.sampled_controller_max_period =
         std::numeric_limits<double>::infinity();
@@ -87,8 +88,10 @@ class Analysis {
       report_.rk4_max_step = std::min(report_.rk4_max_step, largest_stable_step(lambda, rk4_stability));
       report_.euler_max_step = std::min(report_.euler_max_step, largest_stable_step(lambda, euler_stability));
     }
-    report_.sampled_controller_max_period =
-        std::min(report_.sampled_controller_max_period, largest_stable_period(passive, feedback, alpha));
+    if (sampled_controller_) {
+      report_.sampled_controller_max_period =
+          std::min(report_.sampled_controller_max_period, largest_stable_period(passive, feedback, alpha));
+    }
     ++report_.points;
   }
 
@@ -96,17 +99,18 @@ class Analysis {
 
  private:
   const ClosedLoop& loop_;
+  bool sampled_controller_;
   StiffnessReport report_;
 };
 
 }  // namespace
 
-StiffnessReport stiffness_along_path(const Scenario& scenario, int points) {
+StiffnessReport stiffness_along_path(const Scenario& scenario, int points, bool sampled_controller) {
   Scenario in_phase = scenario;
   in_phase.sync.mode = SyncMode::phase;
   const CircleTrajectory trajectory = make_trajectory(in_phase);
   const ClosedLoop loop(in_phase, trajectory, nullptr);
-  Analysis analysis(loop, "along the desired path, both legs on their references");
+  Analysis analysis(loop, "along the desired path, both legs on their references", sampled_controller);
   for (int k = 0; k < points; ++k) {
     const double t = scenario.simulation.duration * (k + 0.5) / points;
     const JointReference path = trajectory.evaluate(t).joints;

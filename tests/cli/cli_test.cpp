@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/summary_json.hpp"
 
@@ -24,6 +25,7 @@ namespace legsync {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace cli_test;
 
 constexpr int kExitSuccess = 0;
 constexpr int kExitRunFailed = 1;
@@ -40,47 +42,6 @@ bool is_result_file(const fs::path& file) {
   const std::string name = file.filename().string();
   return name == "timeseries.csv" || name == "summary.json" ||
          (name.starts_with("figure") && file.extension() == ".png");
-}
-
-std::string quote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-std::string quote(const fs::path& p) { return quote(p.string()); }
-
-struct CliResult {
-  int status = -1;     ///< the exit status (WEXITSTATUS), -1 if it did not exit normally
-  std::string output;  ///< stdout and stderr, interleaved
-};
-
-/// Runs `legsync ARGS` (ARGS already quoted as needed) and captures its output.
-CliResult legsync(const std::string& args, bool with_stderr = true) {
-  const std::string command = quote(std::string(LEGSYNC_CLI)) + " " + args + (with_stderr ? " 2>&1" : "");
-  CliResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "cannot run " << command;
-    return result;
-  }
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, n);
-  const int raw = ::pclose(pipe);
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return result;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
 }
 
 /// `text` with the first `from` replaced by `to`; throws when `from` is absent, so a
@@ -107,13 +68,6 @@ std::string diverging_rk4() {
   text = replaced(text, "atol       = 1e-6\n", "");
   return replaced(text, "max_step   = 0.01\n", "");
 }
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_TRUE(contains(text, part)) << "missing \"" << (part) << "\" in:\n" << (text)
 
 /// A fresh folder per test, removed afterwards.
 class CliTest : public ::testing::Test {

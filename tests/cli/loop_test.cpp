@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.hpp"
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
 
@@ -21,46 +22,7 @@ namespace legsync {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliResult {
-  int status = -1;     ///< the exit status, -1 if the process did not exit normally
-  std::string output;  ///< stdout and stderr
-};
-
-std::string quote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-CliResult legsync(const std::string& args) {
-  const std::string command = quote(LEGSYNC_CLI) + " " + args + " 2>&1";
-  CliResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    ADD_FAILURE() << "cannot run " << command;
-    return result;
-  }
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) result.output.append(buffer, n);
-  const int raw = ::pclose(pipe);
-  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return result;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-#define EXPECT_CONTAINS(text, part) \
-  EXPECT_TRUE(contains(text, part)) << "missing \"" << (part) << "\" in:\n" << (text)
+using namespace cli_test;
 
 class LoopCliTest : public ::testing::Test {
  protected:

@@ -11,35 +11,16 @@
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/sim/simulate.hpp"
+#include "prothero.hpp"
 
 namespace legsync {
 namespace {
 
-// y' = lambda (y - cos t) - sin t, y(0) = 1: y = cos t for every lambda.
-struct Prothero {
-  double lambda;
-  void operator()(double t, const StateVector<1>& y, StateVector<1>& dy) const {
-    dy[0] = lambda * (y[0] - std::cos(t)) - std::sin(t);
-  }
-  void linearize(double t, const StateVector<1>&, Eigen::Matrix<double, 1, 1>& J, StateVector<1>& T) const {
-    J(0, 0) = lambda;
-    T[0] = lambda * std::sin(t) - std::cos(t);
-  }
-};
+using test::Prothero;
 
 double fixed_step_error(const Prothero& f, int steps, double t_end) {
-  IntegratorStatistics stats;
-  StateVector<1> y(1.0), f0, T;
-  Eigen::Matrix<double, 1, 1> J;
-  Rodas4Step<1> step;
-  const double h = t_end / steps;
-  for (int n = 0; n < steps; ++n) {
-    f(n * h, y, f0);
-    f.linearize(n * h, y, J, T);
-    rodas4_step<1>(f, n * h, y, f0, J, T, h, step, nullptr, stats);
-    y = step.y1;
-  }
-  return std::abs(y[0] - std::cos(t_end));
+  return test::fixed_step_error<Rodas4Step<1>>(f, steps, t_end,
+                                               [](auto&&... arguments) { rodas4_step<1>(arguments...); });
 }
 
 TEST(Rodas4, ConvergesWithOrderFourOnANonAutonomousProblem) {

@@ -18,7 +18,10 @@ class ClosedLoop;
 /// simulation. The slave depends on the master but not the other way round, so the
 /// Jacobian is block-triangular and its eigenvalues are each leg's own: anti-phase has the
 /// same ones as phase, at shifted times, and is analysed as phase.
-[[nodiscard]] StiffnessReport stiffness_along_path(const Scenario& scenario, int points = 200);
+/// `sampled_controller = false` skips the zero-order-hold analysis (its matrix exponentials are
+/// most of the cost) and leaves sampled_controller_max_period infinite.
+[[nodiscard]] StiffnessReport stiffness_along_path(const Scenario& scenario, int points = 200,
+                                                   bool sampled_controller = true);
 
 /// At (up to `points`) of the states of `rows`, with the run's own closed loop (whose
 /// history must still hold the run's past, for anti-phase).
