@@ -87,6 +87,9 @@ std::vector<Method> comparison_methods() {
       {"legsync rodas4", legsync_integrator(IntegratorKind::rodas4), std::nullopt, "",
        "legsync::simulate, L-stable Rosenbrock 4(3) (Hairer-Wanner's RODAS) with ClosedLoop's analytic "
        "linearization, ode45's error norm"},
+      {"legsync rodas3", legsync_integrator(IntegratorKind::rodas3), std::nullopt, "",
+       "legsync::simulate, L-stable Rosenbrock 3(2) (Sandu et al.'s RODAS3, three evaluations a step) with "
+       "ClosedLoop's analytic linearization, ode45's error norm"},
       {"odeint dopri5", run_odeint_dopri5, std::nullopt, "odeint",
        "make_dense_output(atol, rtol, max_step, runge_kutta_dopri5<std::array<double, 8>>()); error "
        "max_i |err_i| / (atol + rtol (|y_i| + h |dy_i/dt|)) <= 1"},

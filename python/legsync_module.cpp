@@ -65,7 +65,7 @@ void apply(const Overrides& o, Scenario& scenario) {
       throw ScenarioError("simulation.integrator",
                           "got \"" + *o.integrator +
                               "\", expected \"dopri5\" | \"rk4\" | \"rosenbrock23\" | "
-                              "\"rodas4\"");
+                              "\"rodas4\" | \"rodas3\"");
     }
     scenario.simulation.integrator = *kind;
   }

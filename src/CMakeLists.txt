@@ -21,6 +21,7 @@ endif()
 
 add_library(legsync
   model/leg_model.cpp
+  model/joint_trig.cpp
   trajectory/circle.cpp
   trajectory/master_trajectory.cpp
   trajectory/recording.cpp
@@ -81,6 +82,19 @@ target_compile_definitions(legsync PRIVATE LEGSYNC_VERSION="${PROJECT_VERSION}")
 # no fused multiply-add where the source has a multiply and an add.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(sensing/random.cpp sensing/sensor.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
+# The joints' sines and cosines through glibc's vector math library (model/joint_trig.cpp), on
+# x86-64 with glibc: libmvec comes with libc6-dev. Without it (or with the option off), the
+# scalar std::sin and std::cos.
+option(LEGSYNC_USE_LIBMVEC "The joints' trigonometry through glibc's libmvec (x86-64)" ON)
+find_library(LEGSYNC_LIBMVEC NAMES mvec)
+if(LEGSYNC_USE_LIBMVEC AND LEGSYNC_LIBMVEC AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_source_files_properties(model/joint_trig.cpp PROPERTIES COMPILE_DEFINITIONS LEGSYNC_HAVE_LIBMVEC)
+  # By name, so that the installed package's consumers link -lmvec, not a build machine's path.
+  target_link_libraries(legsync PRIVATE mvec)
+  message(STATUS "legsync: joint trigonometry through libmvec (${LEGSYNC_LIBMVEC})")
+else()
+  message(STATUS "legsync: joint trigonometry through std::sin and std::cos")
 endif()
 install(TARGETS legsync EXPORT legsyncTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

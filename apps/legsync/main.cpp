@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
       "--no-figures", [&](std::int64_t) { run.figures = false; }, "Skip the PNG figures (no gnuplot needed)");
   run_app->add_flag("-q,--quiet", run.quiet, "Print nothing but errors");
   run_app->add_option("--integrator", run.integrator, "Override simulation.integrator")
-      ->check(CLI::IsMember({"dopri5", "rk4", "rosenbrock23", "rodas4"}));
+      ->check(CLI::IsMember({"dopri5", "rk4", "rosenbrock23", "rodas4", "rodas3"}));
   run_app->add_option("--rtol", run.rtol, "Override simulation.rtol (adaptive integrators)");
   run_app->add_option("--atol", run.atol, "Override simulation.atol (adaptive integrators)");
   run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (adaptive integrators)");

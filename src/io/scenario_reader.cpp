@@ -579,7 +579,8 @@ Scenario scenario_from_document(const toml::table& document, const std::filesyst
   sim_table.allow_only({"duration", "integrator", "rtol", "atol", "max_step", "step", "output_dt"});
   SimulationSettings sim;
   sim.duration = sim_table.number("duration");
-  const std::string integrator = sim_table.string("integrator", {"dopri5", "rk4", "rosenbrock23", "rodas4"});
+  const std::string integrator =
+      sim_table.string("integrator", {"dopri5", "rk4", "rosenbrock23", "rodas4", "rodas3"});
   sim.integrator = *integrator_from_string(integrator);
   sim.rtol = sim_table.optional_number("rtol");
   sim.atol = sim_table.optional_number("atol");

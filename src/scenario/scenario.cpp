@@ -261,13 +261,15 @@ std::string_view to_string(IntegratorKind kind) noexcept {
       return "rosenbrock23";
     case IntegratorKind::rodas4:
       return "rodas4";
+    case IntegratorKind::rodas3:
+      return "rodas3";
   }
   return "?";
 }
 
 std::optional<IntegratorKind> integrator_from_string(std::string_view name) noexcept {
-  for (IntegratorKind kind :
-       {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::rosenbrock23, IntegratorKind::rodas4}) {
+  for (IntegratorKind kind : {IntegratorKind::dopri5, IntegratorKind::rk4, IntegratorKind::rosenbrock23,
+                              IntegratorKind::rodas4, IntegratorKind::rodas3}) {
     if (to_string(kind) == name) return kind;
   }
   return std::nullopt;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "legsync/model/joint_trig.hpp"
 #include "legsync/model/kinematics.hpp"
 
 namespace legsync {
@@ -22,6 +23,13 @@ MasterState MasterHistory::at(double t) const noexcept {
   cursor_ = i;
   const DenseStep<4>& step = steps_[i];
   return step(std::clamp(t, step.t0, step.t1()));
+}
+
+double MasterHistory::step_size_at(double t) const noexcept {
+  if (steps_.empty()) return 0.0;
+  const auto after = std::upper_bound(steps_.begin(), steps_.end(), t,
+                                      [](double time, const DenseStep<4>& s) { return time < s.t0; });
+  return (after == steps_.begin() ? steps_.front() : *(after - 1)).h;
 }
 
 void MasterHistory::discard_before(double t) {
@@ -68,14 +76,13 @@ const DesiredState& ClosedLoop::desired_at(double t) const noexcept {
   return entry.desired;
 }
 
-void ClosedLoop::master_dynamics(double t, const MasterState& xm, DesiredState& desired,
-                                 SlidingModeOutput& control, Vector2& acceleration, JointTrig& trig,
+void ClosedLoop::master_dynamics(double t, const MasterState& xm, const JointTrig& trig,
+                                 DesiredState& desired, SlidingModeOutput& control, Vector2& acceleration,
                                  bool need_acceleration) const noexcept {
   desired = desired_at(t);
   if (driven_) {
     // The record played back: the torque the natural leg's muscles must supply for it.
     const JointReference& d = desired.joints;
-    trig = JointTrig(d.q);
     control = SlidingModeOutput{};
     control.tau = inertia(master_leg_, trig) * d.ddq + coriolis(master_leg_, trig, d.dq) * d.dq +
                   gravity(master_leg_, trig);
@@ -84,9 +91,12 @@ void ClosedLoop::master_dynamics(double t, const MasterState& xm, DesiredState& 
   }
   const Vector2 q = xm.head<2>();
   const Vector2 dq = xm.tail<2>();
-  trig = JointTrig(q);
   control = sliding_mode_control(master_control_, master_leg_, trig, q, dq, desired.joints);
   acceleration = need_acceleration ? forward_dynamics(master_leg_, trig, dq, control.tau) : Vector2::Zero();
+}
+
+Vector2 ClosedLoop::master_joints(double t, const MasterState& xm) const noexcept {
+  return driven_ ? desired_at(t).joints.q : Vector2(xm.head<2>());
 }
 
 MasterState ClosedLoop::master_state(double t, const MasterState& xm,
@@ -109,9 +119,9 @@ JointReference ClosedLoop::delayed_master_reference(double t, bool need_accelera
   const double past = t - delay_;
   DesiredState desired;
   SlidingModeOutput control;
-  JointTrig trig;
   const MasterState recorded = history_->at(past);
-  master_dynamics(past, recorded, desired, control, reference.ddq, trig, need_acceleration);
+  const JointTrig trig = joint_trig(master_joints(past, recorded));
+  master_dynamics(past, recorded, trig, desired, control, reference.ddq, need_acceleration);
   const MasterState xm = master_state(past, recorded, desired);
   reference.q = xm.head<2>();
   reference.dq = xm.tail<2>();
@@ -125,7 +135,12 @@ ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x) co
 ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x,
                                           bool accelerations) const noexcept {
   ClosedLoopEvaluation e;
-  master_dynamics(t, x.head<4>(), e.desired, e.master, e.master_acceleration, e.master_trig, accelerations);
+  // Both legs' trigonometry in one call (joint_trig.hpp): the master's joints are x's, or the
+  // record's for a driven master.
+  const Vector2 qs = x.segment<2>(4);
+  const Vector2 dqs = x.segment<2>(6);
+  joint_trig_pair(master_joints(t, x.head<4>()), qs, e.master_trig, e.slave_trig);
+  master_dynamics(t, x.head<4>(), e.master_trig, e.desired, e.master, e.master_acceleration, accelerations);
   e.master_state = master_state(t, x.head<4>(), e.desired);
   if (mode_ == SyncMode::phase) {
     e.slave_reference.q = e.master_state.head<2>();
@@ -134,9 +149,6 @@ ClosedLoopEvaluation ClosedLoop::evaluate(double t, const ClosedLoopState& x,
   } else {
     e.slave_reference = delayed_master_reference(t, accelerations);
   }
-  const Vector2 qs = x.segment<2>(4);
-  const Vector2 dqs = x.segment<2>(6);
-  e.slave_trig = JointTrig(qs);
   if (slave_held_) {
     e.slave = SlidingModeOutput{};
     e.slave.tau = held_slave_torque_;
@@ -160,6 +172,39 @@ void ClosedLoop::operator()(double t, const ClosedLoopState& x, ClosedLoopState&
 }
 
 OutputRow ClosedLoop::observe(double t, const ClosedLoopState& x) {
+  if (!driven_ && mode_ == SyncMode::phase && !slave_held_ && !track_bounds_ &&
+      master_control_.gain == GainType::constant && slave_control_.gain == GainType::constant) {
+    // The paper's configuration, the rows of every sweep: the same laws as evaluate() (the
+    // test ClosedLoop.RowsAreTheEvaluationsColumns holds them equal), without what a row does
+    // not hold (accelerations, the slave reference's ddq) or copy (the evaluation's record).
+    const DesiredState& desired = desired_at(t);
+    const Vector2 qm = x.head<2>(), dqm = x.segment<2>(2), qs = x.segment<2>(4), dqs = x.segment<2>(6);
+    JointTrig master_trig, slave_trig;
+    joint_trig_pair(qm, qs, master_trig, slave_trig);
+    JointReference slave_reference;
+    slave_reference.q = qm;
+    slave_reference.dq = dqm;
+    const SlidingModeOutput master =
+        sliding_mode_control(master_control_, master_leg_, master_trig, qm, dqm, desired.joints);
+    const SlidingModeOutput slave =
+        sliding_mode_control(slave_control_, slave_leg_, slave_trig, qs, dqs, slave_reference);
+    OutputRow row;
+    row.t = t;
+    row.qd = desired.joints.q;
+    row.qm = qm;
+    row.dqm = dqm;
+    row.qs = qs;
+    row.dqs = dqs;
+    row.tau_m = master.tau;
+    row.tau_s = slave.tau;
+    row.em = master.error;
+    row.es = slave.error;
+    row.foot_d = desired.foot;
+    row.foot_m = forward_kinematics(master_leg_, master_trig);
+    row.foot_s = forward_kinematics(slave_leg_, slave_trig);
+    row.qrs = qm;
+    return row;
+  }
   // A row holds no acceleration: they are needed only by a regressor gain's slave reference
   // (ddq_ref) and the regressor bounds (ddq_r).
   const ClosedLoopEvaluation e = evaluate(t, x, track_bounds_ || slave_control_.gain == GainType::regressor);

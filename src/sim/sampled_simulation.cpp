@@ -7,6 +7,7 @@
 #include "legsync/prosthesis/prosthesis_controller.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
+#include "legsync/sim/rodas3.hpp"
 #include "legsync/sim/rodas4.hpp"
 #include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/run_clock.hpp"
@@ -94,6 +95,9 @@ SimulationResult simulate_sampled(const Scenario& scenario, const SimulationOpti
         break;
       case IntegratorKind::rodas4:
         integrate_rodas4<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
+        break;
+      case IntegratorKind::rodas3:
+        integrate_rodas3<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
         break;
       case IntegratorKind::rk4:
         integrate_rk4<8>(plant, x, t0, t1, *sim.step, result.statistics, on_step);

@@ -8,6 +8,7 @@
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
 #include "legsync/sim/integration_error.hpp"
+#include "legsync/sim/rodas3.hpp"
 #include "legsync/sim/rodas4.hpp"
 #include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/run_clock.hpp"
@@ -138,7 +139,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     check_joint_speeds(t1, x);  // x is the step's end state already
     while (next_row < times.size() && times[next_row] <= t1) {
       const double t = times[next_row++];
-      result.rows.push_back(loop.observe(t, step(t)));
+      result.rows.emplace_back(loop.observe(t, step(t)));
       check_joint_errors(result.rows.back());
     }
     if (options.progress) options.progress(t1);
@@ -164,6 +165,14 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     const double t1 = boundaries[s + 1];
     // This segment reads the master back to t0 - delay at the earliest.
     if (anti_phase) history.discard_before(t0 - result.delay);
+    // At a multiple of the delay the slave's reference starts replaying a new stretch of the
+    // master's past (at the first, its start transient, where the reference leaves the
+    // initial posture): the slope at t0 says nothing of it, so ode45's first-step rule can
+    // take a step across the whole transient. The segment's first step is instead the
+    // master's own step at t0 - delay, the time scale of what the reference does next.
+    if (anti_phase && s > 0 && is_adaptive(sim.integrator)) {
+      adaptive.initial_step = history.step_size_at(t0 - result.delay);
+    }
     switch (sim.integrator) {
       case IntegratorKind::dopri5:
         integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
@@ -173,6 +182,9 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
         break;
       case IntegratorKind::rodas4:
         integrate_rodas4<8>(memoized, x, t0, t1, adaptive, result.statistics, on_step);
+        break;
+      case IntegratorKind::rodas3:
+        integrate_rodas3<8>(memoized, x, t0, t1, adaptive, result.statistics, on_step);
         break;
       case IntegratorKind::rk4:
         integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);

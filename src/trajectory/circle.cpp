@@ -78,9 +78,127 @@ CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, 
     winding_shift_ = 2.0 * std::numbers::pi *
                      std::round((unwrapped_q1_.back() - unwrapped_q1_.front()) / (2.0 * std::numbers::pi));
   }
+  if (checked_span_ > 0.0) {
+    constexpr double kIntervalsPerRevolution = 1024.0;
+    constexpr std::size_t kMaxIntervals = 65536;
+    auto table_intervals =
+        static_cast<std::size_t>(std::ceil(checked_span_ / period * kIntervalsPerRevolution));
+    table_intervals = std::max<std::size_t>(table_intervals, 1);
+    while (!build_table(table_intervals) && table_intervals < kMaxIntervals) table_intervals *= 2;
+  }
+}
+
+namespace {
+
+/// The quintic in theta in [0, 1] with value, first and second derivative p0, v0, a0 at 0 and
+/// p1, v1, a1 at 1 (derivatives with respect to theta): its six coefficients c0 ... c5.
+void quintic_hermite(double p0, double v0, double a0, double p1, double v1, double a1, double* c) {
+  const double dp = p1 - p0;
+  c[0] = p0;
+  c[1] = v0;
+  c[2] = 0.5 * a0;
+  c[3] = 10.0 * dp - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1;
+  c[4] = -15.0 * dp + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1;
+  c[5] = 6.0 * dp - 3.0 * (v0 + v1) - 0.5 * (a0 - a1);
+}
+
+}  // namespace
+
+bool CircleTrajectory::build_table(std::size_t intervals) {
+  table_.clear();
+  const double spacing = checked_span_ / static_cast<double>(intervals);
+  // The channels' values and time derivatives at the interval ends: q1 is unwrapped next to
+  // the checked samples (exact_evaluate), so it is continuous across the table.
+  struct Node {
+    Eigen::Vector4d value, rate, acceleration;
+  };
+  std::vector<Node> nodes(intervals + 1);
+  double largest_dq = 0.0, largest_ddq = 0.0;
+  for (std::size_t k = 0; k <= intervals; ++k) {
+    const double t = static_cast<double>(k) * spacing;
+    const DesiredState d = exact_evaluate(t);
+    Vector2 x, dx, ddx;
+    path_.foot(t, x, dx, ddx);
+    nodes[k].value << d.joints.q, x;
+    nodes[k].rate << d.joints.dq, dx;
+    nodes[k].acceleration << d.joints.ddq, ddx;
+    largest_dq = std::max(largest_dq, d.joints.dq.cwiseAbs().maxCoeff());
+    largest_ddq = std::max(largest_ddq, d.joints.ddq.cwiseAbs().maxCoeff());
+  }
+  std::vector<TableInterval, Eigen::aligned_allocator<TableInterval>> table(intervals);
+  for (std::size_t k = 0; k < intervals; ++k) {
+    for (int channel = 0; channel < 4; ++channel) {
+      double c[6];
+      quintic_hermite(nodes[k].value[channel], spacing * nodes[k].rate[channel],
+                      spacing * spacing * nodes[k].acceleration[channel], nodes[k + 1].value[channel],
+                      spacing * nodes[k + 1].rate[channel],
+                      spacing * spacing * nodes[k + 1].acceleration[channel], c);
+      for (int power = 0; power < 6; ++power) table[k](channel, power) = c[power];
+    }
+  }
+  table_ = std::move(table);
+  table_spacing_ = spacing;
+  table_inverse_spacing_ = 1.0 / spacing;
+  // The check, at every interval's middle.
+  TableError error;
+  for (std::size_t k = 0; k < intervals; ++k) {
+    const double t = (static_cast<double>(k) + 0.5) * spacing;
+    const DesiredState exact = exact_evaluate(t);
+    const DesiredState interpolated = table_evaluate(k, 0.5, 0.0);
+    error.q = std::max(error.q, (exact.joints.q - interpolated.joints.q).cwiseAbs().maxCoeff());
+    error.dq = std::max(error.dq, (exact.joints.dq - interpolated.joints.dq).cwiseAbs().maxCoeff());
+    error.ddq = std::max(error.ddq, (exact.joints.ddq - interpolated.joints.ddq).cwiseAbs().maxCoeff());
+    error.foot = std::max(error.foot, (exact.foot - interpolated.foot).cwiseAbs().maxCoeff());
+  }
+  table_error_ = error;
+  // (Written so that a NaN fails.)
+  const bool accurate = error.q <= kTableAngleTolerance && error.foot <= kTableAngleTolerance &&
+                        error.dq <= kTableVelocityTolerance * (1.0 + largest_dq) &&
+                        error.ddq <= kTableAccelerationTolerance * (1.0 + largest_ddq);
+  if (!accurate) table_.clear();
+  return accurate;
+}
+
+DesiredState CircleTrajectory::table_evaluate(std::size_t interval, double theta,
+                                              double q1_shift) const noexcept {
+  const TableInterval& c = table_[interval];
+  const Eigen::Array4d value =
+      c.col(0).array() +
+      theta * (c.col(1).array() +
+               theta * (c.col(2).array() +
+                        theta * (c.col(3).array() + theta * (c.col(4).array() + theta * c.col(5).array()))));
+  const Eigen::Array4d rate =
+      c.col(1).array() +
+      theta * (2.0 * c.col(2).array() +
+               theta * (3.0 * c.col(3).array() +
+                        theta * (4.0 * c.col(4).array() + theta * 5.0 * c.col(5).array())));
+  const Eigen::Array4d acceleration =
+      2.0 * c.col(2).array() +
+      theta * (6.0 * c.col(3).array() + theta * (12.0 * c.col(4).array() + theta * 20.0 * c.col(5).array()));
+  DesiredState state;
+  state.joints.q = Vector2(value[0] + q1_shift, value[1]);
+  state.joints.dq = rate.head<2>().matrix() * table_inverse_spacing_;
+  state.joints.ddq = acceleration.head<2>().matrix() * (table_inverse_spacing_ * table_inverse_spacing_);
+  state.foot = value.tail<2>().matrix();
+  return state;
 }
 
 DesiredState CircleTrajectory::evaluate(double t) const noexcept {
+  // Outside the table (before 0, or past the checked span of a run shorter than a revolution),
+  // and without one, the inverse kinematics.
+  if (table_.empty() || !(t >= 0.0) || (!revolves_ && t > checked_span_)) return exact_evaluate(t);
+  double tau = t, shift = 0.0;
+  if (revolves_ && t > checked_span_) {
+    const double revolutions = std::floor(t / checked_span_);
+    tau = t - revolutions * checked_span_;
+    shift = revolutions * winding_shift_;
+  }
+  const double position = std::clamp(tau * table_inverse_spacing_, 0.0, static_cast<double>(table_.size()));
+  const auto interval = std::min(static_cast<std::size_t>(position), table_.size() - 1);
+  return table_evaluate(interval, position - static_cast<double>(interval), shift);
+}
+
+DesiredState CircleTrajectory::exact_evaluate(double t) const noexcept {
   DesiredState state;
   Vector2 dx, ddx;
   path_.foot(t, state.foot, dx, ddx);

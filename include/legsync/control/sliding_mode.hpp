@@ -51,10 +51,12 @@ struct SlidingModeOutput {
   switch (switching) {
     case Switching::sign:
       return sigma > 0.0 ? 1.0 : (sigma < 0.0 ? -1.0 : 0.0);
-    case Switching::saturation: {
-      const double ratio = sigma / boundary_layer;
-      return ratio > 1.0 ? 1.0 : (ratio < -1.0 ? -1.0 : ratio);
-    }
+    case Switching::saturation:
+      // The same values as clamping sigma / Delta to [-1, 1] (Delta > 0), but the branch does
+      // not wait for the division, which is needed only inside the layer.
+      if (sigma >= boundary_layer) return 1.0;
+      if (sigma <= -boundary_layer) return -1.0;
+      return sigma / boundary_layer;
     case Switching::tanh:
       return std::tanh(sigma / boundary_layer);
   }
@@ -84,9 +86,11 @@ struct SlidingModeOutput {
     const Vector2 ddq_r = reference.ddq + params.lambda.cwiseProduct(de);
     out.gain = regressor_gain(regressor(leg, trig, dq, dq_r, ddq_r), params.pbar, params.xi);
   }
-  for (int n = 0; n < 2; ++n) {
-    out.tau[n] = out.gain[n] * switching_function(params.switching, out.sigma[n], params.boundary_layer);
-  }
+  // As one vector from registers: two scalar stores read back as one 128-bit load (the next
+  // copy of tau) cannot be forwarded and stall, and this is in every right-hand side.
+  const Vector2 switched(switching_function(params.switching, out.sigma[0], params.boundary_layer),
+                         switching_function(params.switching, out.sigma[1], params.boundary_layer));
+  out.tau = out.gain.cwiseProduct(switched);
   return out;
 }
 

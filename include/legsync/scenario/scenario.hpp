@@ -40,6 +40,7 @@ enum class IntegratorKind {
   rk4,           ///< classic fixed-step Runge-Kutta 4
   rosenbrock23,  ///< adaptive L-stable Rosenbrock 2(3), ode23s's formula: for stiff loops
   rodas4,        ///< adaptive L-stable Rosenbrock 4(3), Hairer-Wanner's RODAS: stiff and tight
+  rodas3,        ///< adaptive L-stable Rosenbrock 3(2), Sandu et al.'s RODAS3: stiff, 3 f a step
 };
 
 /// Whether the integrator chooses its own steps (needs rtol and atol).

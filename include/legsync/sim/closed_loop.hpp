@@ -28,6 +28,8 @@ class MasterHistory {
   [[nodiscard]] MasterState at(double t) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return steps_.empty(); }
   [[nodiscard]] std::size_t size() const noexcept { return steps_.size(); }
+  /// The size (s) of the recorded step that holds t (clamped to the recorded steps); 0 when empty.
+  [[nodiscard]] double step_size_at(double t) const noexcept;
   /// Drops the steps that end before `t`: the delayed reference never looks further back
   /// than one delay, so a long run keeps about two delays of history, not the whole run.
   void discard_before(double t);
@@ -118,9 +120,13 @@ class ClosedLoop {
   [[nodiscard]] double delay() const noexcept { return delay_; }
 
  private:
-  /// The master's control and acceleration at (t, x_m) (zero unless need_acceleration).
-  void master_dynamics(double t, const MasterState& xm, DesiredState& desired, SlidingModeOutput& control,
-                       Vector2& acceleration, JointTrig& trig, bool need_acceleration = true) const noexcept;
+  /// The master's control and acceleration at (t, x_m) (zero unless need_acceleration), with
+  /// `trig` of master_joints(t, x_m).
+  void master_dynamics(double t, const MasterState& xm, const JointTrig& trig, DesiredState& desired,
+                       SlidingModeOutput& control, Vector2& acceleration,
+                       bool need_acceleration = true) const noexcept;
+  /// The master's joint angles at t: x_m's, or the record's for a driven master.
+  [[nodiscard]] Vector2 master_joints(double t, const MasterState& xm) const noexcept;
   [[nodiscard]] JointReference delayed_master_reference(double t, bool need_acceleration) const noexcept;
   /// evaluate(); without `accelerations`, both legs' accelerations and the slave reference's
   /// ddq are left zero (an output row holds none).

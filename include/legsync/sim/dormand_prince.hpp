@@ -92,6 +92,21 @@ struct AdaptiveOptions {
   long max_steps = 0;
 };
 
+/// error_norm^power for the step-size rules: std::cbrt for 1/3 (rosenbrock23, rodas3), two
+/// square roots for 1/4 (rodas4), std::pow otherwise; cbrt and sqrt are exact or correctly
+/// rounded to within an ulp, and cheaper than pow, which every step calls.
+template <class Method>
+[[nodiscard]] double error_power(double error_norm) noexcept {
+  constexpr double power = Method::error_exponent;
+  if constexpr (power == 1.0 / 3.0) {
+    return std::cbrt(error_norm);
+  } else if constexpr (power == 0.25) {
+    return std::sqrt(std::sqrt(error_norm));
+  } else {
+    return std::pow(error_norm, power);
+  }
+}
+
 /// Throws IntegrationError when `stats` has reached `options.max_steps`.
 template <class Vector>
 void check_step_budget(const AdaptiveOptions& options, const IntegratorStatistics& stats, double t,
@@ -173,7 +188,7 @@ void integrate_adaptive(Method& method, System& system, StateVector<N>& y, doubl
       }
       last = false;
       if (!failed_before && std::isfinite(error_norm)) {
-        h = std::max(h_min, h * std::max(Method::min_shrink, 0.8 * std::pow(error_norm, -power)));
+        h = std::max(h_min, h * std::max(Method::min_shrink, 0.8 / error_power<Method>(error_norm)));
       } else {
         h = std::max(h_min, 0.5 * h);
       }
@@ -189,7 +204,7 @@ void integrate_adaptive(Method& method, System& system, StateVector<N>& y, doubl
     }
     on_step(static_cast<const DenseStep<N>&>(dense));
     if (!failed_before) {
-      const double growth = 1.25 * std::pow(error_norm, power);
+      const double growth = 1.25 * error_power<Method>(error_norm);
       h = growth > 0.2 ? h / growth : 5.0 * h;
     }
     h = std::min(h, max_step);

@@ -1,6 +1,7 @@
 // The circular foot path of SCENARIO.md, mapped to joint space by inverse kinematics.
 #pragma once
 
+#include <Eigen/StdVector>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,8 +49,27 @@ class CircleTrajectory {
   CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration, double check_spacing,
                    double singularity_threshold = kDefaultSingularityThreshold);
 
-  /// The desired state at t in [0, duration] (clamped outside it for the unwrapping).
+  /// The desired state at t in [0, duration] (clamped outside it for the unwrapping): from the
+  /// path table (below) where it holds, else by inverse kinematics (exact_evaluate).
   [[nodiscard]] DesiredState evaluate(double t) const noexcept;
+  /// The desired state by the inverse kinematics of the circle itself (MODEL.md, "Kinematics").
+  [[nodiscard]] DesiredState exact_evaluate(double t) const noexcept;
+  /// Whether evaluate() reads the path table (false: every call is exact_evaluate).
+  [[nodiscard]] bool has_table() const noexcept { return !table_.empty(); }
+  /// The table's intervals over the checked span (0 without a table).
+  [[nodiscard]] std::size_t table_intervals() const noexcept { return table_.size(); }
+  /// The largest difference found between the table and exact_evaluate when it was built, at
+  /// each interval's middle: q (rad), dq (rad/s), ddq (rad/s^2) and the foot (m).
+  struct TableError {
+    double q = 0.0, dq = 0.0, ddq = 0.0, foot = 0.0;
+  };
+  [[nodiscard]] const TableError& table_error() const noexcept { return table_error_; }
+
+  /// The table's acceptance: at every interval's middle, q and the foot within 1e-12 (rad, m),
+  /// dq within 1e-10 and ddq within 1e-8 times (1 + their largest magnitude on the path).
+  static constexpr double kTableAngleTolerance = 1e-12;
+  static constexpr double kTableVelocityTolerance = 1e-10;
+  static constexpr double kTableAccelerationTolerance = 1e-8;
   [[nodiscard]] const CirclePath& path() const noexcept { return path_; }
   [[nodiscard]] double period() const noexcept { return path_.period(); }
 
@@ -62,6 +82,23 @@ class CircleTrajectory {
   std::vector<double> unwrapped_q1_;  // q1 at t = k sample_spacing, continuous along the path
   bool revolves_ = false;             // the run is longer than one revolution
   double winding_shift_ = 0.0;        // q1's gain over one revolution (2 pi w), rad
+
+  // The path table. The desired state is a function of time alone, and the same one in every
+  // right-hand side, output row and run of a sweep: evaluating it (a sine, a cosine, two atan2,
+  // a square root) was 40 % of a Rosenbrock run of the paper scenario. So the checked span is
+  // cut into intervals of at most 1/1024 of a revolution, and on each the channels q1
+  // (unwrapped), q2, x_d, y_d are the quintic Hermite polynomials through their exact values,
+  // first and second derivatives at both ends: exact at the ends, O(h^6) between. The
+  // constructor compares them with exact_evaluate at every interval's middle and halves the
+  // intervals (at most 65536) until kTable*Tolerance hold, or builds no table.
+  using TableInterval = Eigen::Matrix<double, 4, 6>;  // channel x power of theta
+  std::vector<TableInterval, Eigen::aligned_allocator<TableInterval>> table_;
+  double table_spacing_ = 0.0;          // s
+  double table_inverse_spacing_ = 0.0;  // 1/s
+  TableError table_error_;
+  [[nodiscard]] DesiredState table_evaluate(std::size_t interval, double theta,
+                                            double q1_shift) const noexcept;
+  bool build_table(std::size_t intervals);
 };
 
 }  // namespace legsync
