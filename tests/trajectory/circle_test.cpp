@@ -156,5 +156,55 @@ TEST(Circle, PathThroughTheStraightKneeIsRefusedAsSingular) {
   }
 }
 
+TEST(Circle, PathTableMatchesTheInverseKinematics) {
+  // The table (quintic Hermite between exact nodes) against exact_evaluate between its nodes,
+  // over more than one revolution, for both knee branches and a foot path that passes near
+  // full extension (|sin q2| down to 0.02), where the joint path's derivatives are large.
+  const LegModel leg = LegModel::from_physical(test::paper_master());
+  CirclePath near_straight = paper_path();
+  near_straight.center = {0.3, -0.7};
+  near_straight.radius = 0.15;
+  for (CirclePath path : {paper_path(), near_straight}) {
+    for (int knee : {1, -1}) {
+      path.knee = knee;
+      const CircleTrajectory trajectory(path, leg, 25.0, 1e-3);
+      ASSERT_TRUE(trajectory.has_table());
+      EXPECT_GE(trajectory.table_intervals(), 1024u);
+      EXPECT_LE(trajectory.table_error().q, CircleTrajectory::kTableAngleTolerance);
+      double largest_dq = 0.0, largest_ddq = 0.0;
+      for (double t = 0.0; t < 25.0; t += 0.01) {
+        const DesiredState exact = trajectory.exact_evaluate(t);
+        largest_dq = std::max(largest_dq, exact.joints.dq.cwiseAbs().maxCoeff());
+        largest_ddq = std::max(largest_ddq, exact.joints.ddq.cwiseAbs().maxCoeff());
+      }
+      double q = 0.0, dq = 0.0, ddq = 0.0, foot = 0.0;
+      for (double t = 0.00123; t < 25.0; t += 0.00731) {
+        const DesiredState a = trajectory.evaluate(t), b = trajectory.exact_evaluate(t);
+        q = std::max(q, (a.joints.q - b.joints.q).cwiseAbs().maxCoeff());
+        dq = std::max(dq, (a.joints.dq - b.joints.dq).cwiseAbs().maxCoeff());
+        ddq = std::max(ddq, (a.joints.ddq - b.joints.ddq).cwiseAbs().maxCoeff());
+        foot = std::max(foot, (a.foot - b.foot).cwiseAbs().maxCoeff());
+      }
+      // Past the first revolution q1 is shifted by 2 pi w, which rounds at 25 s to ~1e-14.
+      EXPECT_LT(q, 2e-12) << knee;
+      EXPECT_LT(foot, 2e-12) << knee;
+      EXPECT_LT(dq, 2.0 * CircleTrajectory::kTableVelocityTolerance * (1.0 + largest_dq)) << knee;
+      EXPECT_LT(ddq, 2.0 * CircleTrajectory::kTableAccelerationTolerance * (1.0 + largest_ddq)) << knee;
+    }
+  }
+}
+
+TEST(Circle, RunShorterThanARevolutionIsTabledOverItsDuration) {
+  const LegModel leg = LegModel::from_physical(test::paper_master());
+  const CircleTrajectory trajectory(paper_path(), leg, 3.0, 1e-3);  // period 10 s
+  ASSERT_TRUE(trajectory.has_table());
+  EXPECT_LE(trajectory.table_intervals(), 1024u);
+  for (double t : {0.0, 1.234, 2.999, 3.0}) {
+    EXPECT_NEAR((trajectory.evaluate(t).joints.q - trajectory.exact_evaluate(t).joints.q).norm(), 0.0, 1e-12);
+  }
+  // Past the duration (outside the table) the inverse kinematics itself.
+  EXPECT_EQ(trajectory.evaluate(3.5).joints.q, trajectory.exact_evaluate(3.5).joints.q);
+}
+
 }  // namespace
 }  // namespace legsync
