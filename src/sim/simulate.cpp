@@ -139,7 +139,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     check_joint_speeds(t1, x);  // x is the step's end state already
     while (next_row < times.size() && times[next_row] <= t1) {
       const double t = times[next_row++];
-      result.rows.emplace_back(loop.observe(t, step(t)));
+      result.rows.push_back(loop.observe(t, step(t)));
       check_joint_errors(result.rows.back());
     }
     if (options.progress) options.progress(t1);

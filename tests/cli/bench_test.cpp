@@ -44,8 +44,9 @@ TEST(BenchCommand, PrintsEveryMethodOnEveryScenario) {
   EXPECT_NE(out.output.find("legsync bench: legsync bench --repetitions 1"), std::string::npos) << out.output;
   EXPECT_NE(out.output.find("machine: "), std::string::npos) << out.output;
   EXPECT_EQ(out.output.find("FAILED"), std::string::npos) << out.output;
-  const char* const methods[] = {"legsync dopri5", "legsync rk4", "legsync rosenbrock23", "odeint dopri5",
-                                 "cvode adams",    "cvode bdf",   "cvode bdf dq-jac"};
+  const char* const methods[] = {"legsync dopri5", "legsync rk4",    "legsync rosenbrock23",
+                                 "legsync rodas4", "legsync rodas3", "odeint dopri5",
+                                 "cvode adams",    "cvode bdf",      "cvode bdf dq-jac"};
   for (const char* scenario : {"paper", "paper-antiphase"}) {
     const std::vector<std::string> rows = section(out.output, scenario);
     ASSERT_FALSE(rows.empty()) << "no table for " << scenario << ":\n" << out.output;

@@ -186,7 +186,7 @@ std::vector<std::string> validate_settings(const Scenario& scenario);
 }
 
 [[nodiscard]] std::string_view to_string(IntegratorKind kind) noexcept;
-/// "dopri5", "rk4", "rosenbrock23" (the scenario's names); nullopt for any other.
+/// "dopri5", "rk4", "rosenbrock23", "rodas4", "rodas3" (the scenario's names); nullopt for any other.
 [[nodiscard]] std::optional<IntegratorKind> integrator_from_string(std::string_view name) noexcept;
 [[nodiscard]] std::string_view to_string(SyncMode mode) noexcept;
 [[nodiscard]] std::string_view to_string(MasterMode mode) noexcept;

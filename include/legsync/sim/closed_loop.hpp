@@ -146,12 +146,11 @@ class ClosedLoop {
   const MasterHistory* history_;
   RegressorBound master_bound_, slave_bound_;
   bool track_bounds_ = true;
-  // The desired path at the last four times asked (a path evaluation is half a right-hand
-  // side; stages of a step share times: RODAS's last two, Dormand-Prince's FSAL stage, a
-  // step's start and the last stage of the step before, Newton iterations). Four entries, so
-  // that the output rows' times between steps, and in anti-phase the delayed reference's
-  // t - delay, do not push out the next step's start. Mutable state: a ClosedLoop is not
-  // shared between threads.
+  // The desired path at the last four times asked (a recorded path's spline, or a circle
+  // off its table, costs a good part of a right-hand side; stages of a step share times: RODAS's last two,
+  // Dormand-Prince's FSAL stage, a step's start and the last stage of the step before, Newton iterations).
+  // Four entries, so that the output rows' times between steps, and in anti-phase the delayed reference's t -
+  // delay, do not push out the next step's start. Mutable state: a ClosedLoop is not shared between threads.
   struct DesiredCache {
     double t = 0.0;
     bool valid = false;
