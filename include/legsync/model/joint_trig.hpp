@@ -10,9 +10,10 @@ namespace legsync {
 /// from glibc's vector math library (libmvec: AVX2 where the processor has it, else SSE2)
 /// where legsync was built with it (x86-64 with glibc), else std::sin and std::cos.
 /// libmvec's results are within 4 units in the last place of the exact values (glibc's
-/// manual), the scalar functions' within 1; on the paper scenario's states the two differ by
-/// at most 3.3e-16. Measured: 8.8 ns for the four angles against 72 ns scalar (AVX2, this
-/// project's 2-core build machine). Allocation-free, lock-free, noexcept.
+/// manual), the scalar functions' within 1; tests/model/joint_trig_test.cpp holds the two
+/// within 4 eps. Measured in a scratch program on this project's 2-core machine (AVX2): 8.8 ns
+/// for the four angles in a tight loop against 72 ns for the scalar functions, 26 against 45 ns
+/// when each call waits for the last. Allocation-free, lock-free, noexcept.
 void joint_trig_pair(const Vector2& qa, const Vector2& qb, JointTrig& a, JointTrig& b) noexcept;
 
 /// One leg's JointTrig, with the 2-wide functions where available.
