@@ -40,6 +40,20 @@ struct DenseStep {
   }
 };
 
+/// The cubic Hermite interpolant of (t0, y0, f0) and (t0 + h, y1, f1), in DenseStep's form
+/// (r4 = 0): the dense output of rk4 and rodas3, which know f at both ends of a step.
+template <int N>
+void hermite_dense_step(double t0, double h, const StateVector<N>& y0, const StateVector<N>& y1,
+                        const StateVector<N>& f0, const StateVector<N>& f1, DenseStep<N>& dense) noexcept {
+  dense.t0 = t0;
+  dense.h = h;
+  dense.y0 = y0;
+  dense.r1 = y1 - y0;
+  dense.r2 = h * f0 - dense.r1;
+  dense.r3 = 2.0 * dense.r1 - h * f0 - h * f1;
+  dense.r4.setZero();
+}
+
 /// Counters of one integration (SCENARIO.md, summary.json).
 struct IntegratorStatistics {
   long accepted_steps = 0;        ///< `steps`

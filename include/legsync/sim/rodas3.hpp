@@ -94,14 +94,7 @@ class Rodas3Method {
     if (error_norm <= 1.0) {
       system(t + h, step_.y1, f1_);
       ++stats.rhs_evaluations;
-      // The cubic Hermite interpolant of (y, f0) and (y1, f1), in DenseStep's form.
-      dense.t0 = t;
-      dense.h = h;
-      dense.y0 = y;
-      dense.r1 = step_.y1 - y;
-      dense.r2 = h * f0_ - dense.r1;
-      dense.r3 = 2.0 * dense.r1 - h * f0_ - h * f1_;
-      dense.r4.setZero();
+      hermite_dense_step<N>(t, h, y, step_.y1, f0_, f1_, dense);
     }
     return error_norm;
   }

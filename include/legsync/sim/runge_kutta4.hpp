@@ -58,13 +58,7 @@ void integrate_rk4(System& system, StateVector<N>& y, double t0, double t_end, d
       throw_integration_error("the state stopped being finite (is the step beyond the stability limit?)", t,
                               y);
     }
-    dense.t0 = t;
-    dense.h = h;
-    dense.y0 = y;
-    dense.r1 = y1 - y;
-    dense.r2 = h * k1 - dense.r1;
-    dense.r3 = 2.0 * dense.r1 - h * k1 - h * k_next;
-    dense.r4.setZero();
+    hermite_dense_step<N>(t, h, y, y1, k1, k_next, dense);
     ++stats.accepted_steps;
     y = y1;
     k1 = k_next;
