@@ -14,3 +14,12 @@ legsync_fuzzer(scenario_reader_fuzzer scenario_reader_fuzzer.cpp)
 if(EXISTS ${PROJECT_SOURCE_DIR}/src/trajectory/recording.cpp)
   legsync_fuzzer(recording_reader_fuzzer recording_reader_fuzzer.cpp)
 endif()
+
+# Not a libFuzzer target: every seed with each troublesome character at every position (see the
+# file), built with the same sanitizers; scripts/fuzz.sh runs it before the fuzzers.
+add_executable(toml_guard_sweep toml_guard_sweep.cpp)
+# It calls the library's internal parse_toml_text (src/io/toml_text.hpp), with toml++ header-only
+# as the library is built here.
+target_include_directories(toml_guard_sweep PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(toml_guard_sweep PRIVATE legsync::legsync legsync_toml_header_only legsync_warnings)
+set_target_properties(toml_guard_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

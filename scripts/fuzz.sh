@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes the readers: builds the libFuzzer targets of fuzz/ with clang (address and
-# undefined-behaviour sanitizers, LEGSYNC_BUILD_FUZZERS) in build-fuzz/, then runs each for
-# SECONDS (default 60) from its checked-in corpus (fuzz/corpus/<reader>/). Fails on any
+# undefined-behaviour sanitizers, LEGSYNC_BUILD_FUZZERS) in build-fuzz/, runs toml_guard_sweep
+# over four scenario seeds (every troublesome character at every position of each, see
+# fuzz/toml_guard_sweep.cpp), then runs each fuzzer for SECONDS (default 60) from its
+# checked-in corpus (fuzz/corpus/<reader>/). Fails on any
 # finding: a crash, an exception other than the reader's own error, a sanitizer report, a
 # hang (one input for longer than LEGSYNC_FUZZ_TIMEOUT seconds, default 30) or running out
 # of memory. A finding's input is left in build-fuzz/findings/; replay it with
@@ -26,6 +28,7 @@ readers=(scenario_reader)
 if [ -f src/trajectory/recording.cpp ]; then readers+=(recording_reader); fi
 targets=()
 for reader in "${readers[@]}"; do targets+=("${reader}_fuzzer"); done
+targets+=(toml_guard_sweep)
 
 echo "fuzz: building ${targets[*]} in $build"
 start=$(date +%s)
@@ -37,6 +40,23 @@ echo "fuzz: built in $(( $(date +%s) - start )) s"
 
 mkdir -p "$build/findings"
 failed=()
+sweep_start=$(date +%s)
+sweep_log="$build/findings/toml_guard_sweep.log"
+# In findings/, where it leaves the input of a finding (toml_guard_sweep-finding.toml).
+build_path=$(cd "$build" && pwd)
+# Four seeds that hold every state of the guard (code, comments, all four kinds of string, line-
+# ending backslashes, escapes): about 27000 inputs, 10 s. Every seed would take minutes.
+seeds=()
+for seed in strings-every-kind paper reference-paper-antiphase broken-backslash-non-ascii; do
+  seeds+=("$PWD/fuzz/corpus/scenario/$seed.toml")
+done
+if (cd "$build/findings" && "$build_path/fuzz/toml_guard_sweep" "${seeds[@]}") > "$sweep_log" 2>&1; then
+  echo "fuzz: $(tail -n 1 "$sweep_log") in $(( $(date +%s) - sweep_start )) s"
+else
+  echo "fuzz: toml_guard_sweep FOUND A BUG (log $sweep_log):" >&2
+  grep -E -A12 "runtime error|ERROR|==[0-9]+==|toml_guard_sweep:" "$sweep_log" | head -40 >&2
+  failed+=(toml_guard_sweep)
+fi
 for reader in "${readers[@]}"; do
   name="${reader%_reader}"
   work="$build/corpus/$name"  # what this and earlier runs found; the checked-in seeds stay as they are

@@ -43,6 +43,7 @@ add_library(legsync
   metrics/sync_metrics.cpp
   sync/period_estimator.cpp
   sync/delay_line.cpp
+  io/toml_text.cpp
   io/scenario_reader.cpp
   io/paper_scenario.cpp
   io/atomic_file.cpp

@@ -3,7 +3,6 @@
 #include <toml++/toml.h>
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <initializer_list>
 #include <memory>
@@ -13,6 +12,7 @@
 #include <string>
 
 #include "io/scenario_document.hpp"
+#include "io/toml_text.hpp"
 
 namespace legsync {
 
@@ -285,121 +285,6 @@ LegSetup read_leg_setup(const TableReader& t, bool driven = false) {
   return setup;
 }
 
-/// "U+00A7" for the UTF-8 sequence at `text[at]`, or "byte 0xD1" when it is not one.
-std::string describe_character(std::string_view text, std::size_t at) {
-  const auto byte = static_cast<unsigned char>(text[at]);
-  const int length = byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC0 ? 2 : 0;
-  char buffer[16];
-  if (length > 0 && at + static_cast<std::size_t>(length) <= text.size()) {
-    char32_t c = byte & (0x7F >> length);
-    bool valid = true;
-    for (int i = 1; i < length; ++i) {
-      const auto next = static_cast<unsigned char>(text[at + static_cast<std::size_t>(i)]);
-      valid = valid && (next & 0xC0) == 0x80;
-      c = (c << 6) | (next & 0x3F);
-    }
-    if (valid) {
-      std::snprintf(buffer, sizeof buffer, "U+%04X", static_cast<unsigned>(c));
-      return buffer;
-    }
-  }
-  std::snprintf(buffer, sizeof buffer, "byte 0x%02X", byte);
-  return buffer;
-}
-
-/// Refuses what toml++ 3.3 (Debian 12's) cannot be given: its whitespace test reaches
-/// __builtin_unreachable for most non-ASCII characters in U+00A1..U+0499 and
-/// U+2D3E..U+3137 (upstream issues 190 and 295; found here by fuzz/scenario_reader_fuzzer),
-/// and it applies that test wherever whitespace may follow: after keys, values and table
-/// headers, and after a line-ending backslash in a multi-line string. TOML allows non-ASCII
-/// text only in strings and comments, so a non-ASCII character anywhere else is a syntax
-/// error anyway, reported here with its line and column; inside a multi-line basic string,
-/// one right after a line-ending backslash (and the whitespace it trims) is refused too.
-void check_characters(std::string_view text, std::string_view source) {
-  enum class In { code, comment, basic, literal, multiline_basic, multiline_literal };
-  In in = In::code;
-  std::size_t line = 1, line_start = 0;
-  bool after_line_ending_backslash = false;
-  const auto refuse = [&](std::size_t at, const std::string& what) {
-    throw ScenarioError("", std::string(source) + ":" + std::to_string(line) + ":" +
-                                std::to_string(at - line_start + 1) + ": not valid TOML: " + what);
-  };
-  const auto starts = [&](std::size_t at, std::string_view s) { return text.substr(at, s.size()) == s; };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    const bool ascii = static_cast<unsigned char>(c) < 0x80;
-    if (c == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-    switch (in) {
-      case In::code:
-        if (!ascii) {
-          refuse(i, "a character that is not ASCII (" + describe_character(text, i) +
-                        ") outside a string or a comment");
-        }
-        if (c == '#') {
-          in = In::comment;
-        } else if (starts(i, "\"\"\"")) {
-          in = In::multiline_basic;
-          i += 2;
-        } else if (starts(i, "'''")) {
-          in = In::multiline_literal;
-          i += 2;
-        } else if (c == '"') {
-          in = In::basic;
-        } else if (c == '\'') {
-          in = In::literal;
-        }
-        break;
-      case In::comment:
-        if (c == '\n') in = In::code;
-        break;
-      case In::basic:
-        if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') {
-          ++i;  // an escape: \" does not end the string
-        } else if (c == '"' || c == '\n') {
-          in = In::code;  // a newline ends it too (an error toml++ reports)
-        }
-        break;
-      case In::literal:
-        if (c == '\'' || c == '\n') in = In::code;
-        break;
-      case In::multiline_basic:
-        if (after_line_ending_backslash) {
-          if (c == ' ' || c == '\t' || c == '\r' || c == '\n') break;
-          after_line_ending_backslash = false;
-          if (!ascii) {
-            refuse(i, "a character that is not ASCII (" + describe_character(text, i) +
-                          ") right after a line-ending backslash in a multi-line string");
-          }
-        }
-        if (c == '\\') {
-          std::size_t j = i + 1;
-          while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
-          if (j < text.size() && text[j] == '\n') {
-            after_line_ending_backslash = true;
-          } else {
-            ++i;  // an escape
-          }
-        } else if (starts(i, "\"\"\"")) {
-          // Up to two more quotes belong to the string; the last three close it.
-          while (starts(i + 1, "\"\"\"")) ++i;
-          i += 2;
-          in = In::code;
-        }
-        break;
-      case In::multiline_literal:
-        if (starts(i, "'''")) {
-          while (starts(i + 1, "'''")) ++i;
-          i += 2;
-          in = In::code;
-        }
-        break;
-    }
-  }
-}
-
 JointColumn joint_column(std::string name, double sign, double offset) {
   JointColumn column;
   column.name = std::move(name);
@@ -555,14 +440,10 @@ CirclePath read_circle_path(const TableReader& path_table) {
 }  // namespace
 
 toml::table parse_scenario_document(std::string_view text, std::string_view source) {
-  check_characters(text, source);
   try {
-    return toml::parse(text, source);
-  } catch (const toml::parse_error& error) {
-    const toml::source_position begin = error.source().begin;
-    throw ScenarioError("", std::string(source) + ":" + std::to_string(begin.line) + ":" +
-                                std::to_string(begin.column) +
-                                ": not valid TOML: " + std::string(error.description()));
+    return parse_toml_text(text, source);
+  } catch (const TomlSyntaxError& error) {
+    throw ScenarioError("", error.what());
   }
 }
 

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/scenario_document.hpp"
+#include "io/toml_text.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "sweep/sweep_detail.hpp"
 #include "sweep/toml_keys.hpp"
@@ -350,7 +351,7 @@ toml::table case_base_document(const SweepSpec& spec) {
   toml::table document =
       parse_scenario_document(spec.base_text, spec.base_path.empty() ? "paper" : spec.base_path.string());
   for (const SweepSetting& setting : spec.fixed) {
-    toml::table value = toml::parse("value = " + setting.value, "fixed." + setting.key);
+    toml::table value = parse_toml_text("value = " + setting.value, "fixed." + setting.key);
     set_node(document, setting.key, *value.get("value"));
   }
   return document;
@@ -361,12 +362,9 @@ toml::table case_base_document(const SweepSpec& spec) {
 SweepSpec parse_sweep_spec(std::string_view text, const std::filesystem::path& source) {
   toml::table document;
   try {
-    document = toml::parse(text, source.string());
-  } catch (const toml::parse_error& error) {
-    const toml::source_position begin = error.source().begin;
-    throw SweepSpecError("", source.string() + ":" + std::to_string(begin.line) + ":" +
-                                 std::to_string(begin.column) +
-                                 ": not valid TOML: " + std::string(error.description()));
+    document = parse_toml_text(text, source.string());
+  } catch (const TomlSyntaxError& error) {
+    throw SweepSpecError("", error.what());
   }
   const SpecTable root(document, "");
   root.allow_only({"name", "base", "fixed", "design", "parameters", "figures"});

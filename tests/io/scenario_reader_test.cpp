@@ -705,10 +705,11 @@ TEST(ScenarioSyntaxTest, DuplicateKeyIsASyntaxError) {
 }
 
 // Found by fuzz/scenario_reader_fuzzer: toml++ 3.3 (Debian 12's) reaches
-// __builtin_unreachable in its whitespace test for most non-ASCII characters in
-// U+00A1..U+0499 and U+2D3E..U+3137 wherever whitespace may follow (upstream issues 190 and
-// 295). TOML allows such characters only in strings and comments: elsewhere the reader
-// refuses them itself, with the line and column, before toml++ sees them.
+// __builtin_unreachable in its whitespace test for every character in U+00A1..U+0499,
+// U+2C5E..U+3057 (but U+3000) and U+FB26..U+FEFE wherever whitespace may follow (upstream
+// issues 190 and 295; src/io/toml_text.cpp). TOML allows such characters only in strings and
+// comments: elsewhere the reader refuses them itself, with the line and column, before
+// toml++ sees them; so it does after a backslash in a multi-line string.
 TEST(ScenarioSyntaxTest, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeToml) {
   struct Case {
     const char* name;
@@ -733,6 +734,12 @@ TEST(ScenarioSyntaxTest, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeToml) {
       {"InvalidUtf8", "a = 1\n\xff\n", "2:1:", "byte 0xFF"},
       // Issue 190: a line-ending backslash in a multi-line string, then U+00A7.
       {"AfterALineEndingBackslash", "s = \"\"\"\\\n  \xc2\xa7\"\"\"\n", "2:3:", "U+00A7"},
+      // The fuzzer's input of the 2026-12-13 CI run: a backslash, then U+FEF7 (the third
+      // range), in a multi-line basic string, where toml++ asks whether a line-ending
+      // backslash starts.
+      {"AfterAnEscapesBackslash", "\"\"\"\\\"\"\\\xef\xbb\xb7.a", "1:8:", "U+FEF7"},
+      // A backslash and spaces, then U+3001 (the second range): toml++ trims the spaces first.
+      {"AfterABackslashAndSpaces", "s = \"\"\"a\\  \xe3\x80\x81\"\"\"\n", "1:12:", "U+3001"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

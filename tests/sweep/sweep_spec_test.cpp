@@ -373,6 +373,10 @@ TEST(SweepSpecRefusal, TheSpecsOwnKeys) {
   EXPECT_REFUSED("base = \"no-such-scenario.toml\"\n[design]\ntype = \"grid\"\n" + std::string(kOneParameter),
                  "base", "cannot read the base scenario test/no-such-scenario.toml");
   EXPECT_REFUSED("base = \"paper\"\n[design\n", "", "not valid TOML");
+  // A spec goes through the same guard as a scenario (src/io/toml_text.cpp): toml++ 3.3 must
+  // not see a non-ASCII character where whitespace may come.
+  EXPECT_REFUSED("base = \"paper\"\xc2\xa7\n", "",
+                 ":1:15: not valid TOML: a character that is not ASCII (U+00A7)");
 }
 
 TEST(SweepSpecRefusal, AGridOfMoreThanTheMostCasesIsRefusedBeforeExpanding) {
