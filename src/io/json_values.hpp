@@ -32,17 +32,24 @@ template <int N>
 }
 
 /// SCENARIO.md's metric keys (sync_time, tracking_time, rms_es, rms_em, max_abs_tau_m,
-/// max_abs_tau_s) and the tolerances they were measured with, into `out`.
-inline void add_metrics(nlohmann::json& out, const RunMetrics& metrics, double sync_tolerance) {
+/// max_abs_tau_s) and the per-joint tolerances they were measured with (sync_tolerance_rad,
+/// tracking_tolerance_rad), into `out`: a run's summary and a sweep's case result alike.
+inline void add_run_metrics(nlohmann::json& out, const RunMetrics& metrics) {
   out["sync_time"] = json_times(metrics.sync_time);
   out["tracking_time"] = json_times(metrics.tracking_time);
   out["rms_es"] = json_array(metrics.rms_es);
   out["rms_em"] = json_array(metrics.rms_em);
   out["max_abs_tau_m"] = json_array(metrics.max_abs_tau_m);
   out["max_abs_tau_s"] = json_array(metrics.max_abs_tau_s);
-  out["sync_tolerance"] = sync_tolerance;
   out["sync_tolerance_rad"] = json_array(metrics.sync_tolerance);
   out["tracking_tolerance_rad"] = json_array(metrics.tracking_tolerance);
+}
+
+/// add_run_metrics, and the scenario's `metrics.sync_tolerance` as it was given (a result
+/// file's summary: summary.json, loop_summary.json).
+inline void add_metrics(nlohmann::json& out, const RunMetrics& metrics, double sync_tolerance) {
+  add_run_metrics(out, metrics);
+  out["sync_tolerance"] = sync_tolerance;
 }
 
 }  // namespace legsync::internal

@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -166,16 +167,10 @@ class TableReader {
   }
 
   static double as_number(const toml::node& node, const std::string& key) {
-    double value = 0.0;
-    if (const auto* integer = node.as_integer()) {
-      value = static_cast<double>(integer->get());
-    } else if (const auto* floating = node.as_floating_point()) {
-      value = floating->get();
-    } else {
-      fail(key, node, "expected a number, got " + toml_type_name(node));
-    }
-    if (!std::isfinite(value)) fail(key, node, "expected a finite number, got " + std::to_string(value));
-    return value;
+    const std::optional<double> value = toml_number(node);
+    if (!value) fail(key, node, "expected a number, got " + toml_type_name(node));
+    if (!std::isfinite(*value)) fail(key, node, "expected a finite number, got " + std::to_string(*value));
+    return *value;
   }
 
   const toml::table& table_;

@@ -6,6 +6,7 @@
 
 #include <toml++/toml.h>
 
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 
@@ -23,5 +24,14 @@ class TomlSyntaxError : public std::invalid_argument {
 /// toml_text.cpp): TOML allows them in none of those places, except text that starts right
 /// after a multi-line string's line-ending backslash, which is refused too.
 [[nodiscard]] toml::table parse_toml_text(std::string_view text, std::string_view source);
+
+/// The value of a TOML number, integer or float alike (`15` is 15.0, as every legsync file
+/// reads numbers); nullopt for a node of any other type. May be non-finite (`nan`, `inf`):
+/// the readers refuse those with their own key.
+[[nodiscard]] inline std::optional<double> toml_number(const toml::node& node) {
+  if (const auto* integer = node.as_integer()) return static_cast<double>(integer->get());
+  if (const auto* floating = node.as_floating_point()) return floating->get();
+  return std::nullopt;
+}
 
 }  // namespace legsync

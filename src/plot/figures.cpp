@@ -150,12 +150,8 @@ std::ostringstream script_header(const FigureOptions& options, const std::filesy
   script.imbue(std::locale::classic());  // no digit grouping in sizes
   // Line widths and point sizes in the scripts are for the default size.
   const double line_scale = std::clamp(size_scale(options), 0.5, 3.0);
-  script << "set encoding utf8\n"
-         << "set terminal pngcairo enhanced size " << options.width << "," << options.height << " font 'sans,"
-         << font_size(options) << "' linewidth " << number(line_scale) << "\n"
+  script << plot_detail::script_head(options.width, options.height, font_size(options), png, line_scale)
          << "set pointsize " << number(line_scale) << "\n"
-         << "set output " << gnuplot_path(png) << "\n"
-         << "set datafile missing '?'\n"
          << "set grid lc rgb '#d8d8d8'\n"
          << "set border lw 1.2\n"
          // Keys just above the graphs, under their titles: inside they would hide curves that

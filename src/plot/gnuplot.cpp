@@ -44,6 +44,15 @@ std::string gnuplot_string(std::string_view text) {
 
 std::string gnuplot_path(const std::filesystem::path& path) { return gnuplot_string(path.string()); }
 
+std::string script_head(int width, int height, int font_points, const std::filesystem::path& png,
+                        std::optional<double> line_width) {
+  std::string head = "set encoding utf8\nset terminal pngcairo enhanced size " + std::to_string(width) + "," +
+                     std::to_string(height) + " font 'sans," + std::to_string(font_points) + "'";
+  if (line_width) head += " linewidth " + number(*line_width);
+  head += "\nset output " + gnuplot_path(png) + "\nset datafile missing '?'\n";
+  return head;
+}
+
 void write_text_file(const std::filesystem::path& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
   out.write(content.data(), static_cast<std::streamsize>(content.size()));

@@ -1,7 +1,7 @@
 // Driving gnuplot from the program (Debian's gnuplot-nox): the data go to temporary files, a
 // script to gnuplot, the PNG to a temporary name renamed once complete. Shared by the paper's
-// figures (figures.cpp) and the loop's jitter histogram (jitter_histogram.cpp); internal to the
-// library, not installed.
+// figures (figures.cpp), the loop's jitter histogram (jitter_histogram.cpp), the sensitivity
+// figure and the sweep's figures; internal to the library, not installed.
 #pragma once
 
 #include <cerrno>
@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -34,6 +35,12 @@ std::string number(double value);
 std::string gnuplot_string(std::string_view text);
 
 std::string gnuplot_path(const std::filesystem::path& path);
+
+/// The head every script starts with: UTF-8 text, the pngcairo terminal at `width` x `height`
+/// pixels with a sans font of `font_points` (and a line width scale, when given), `png` as the
+/// output, and '?' as the missing-data marker (what number() writes for a non-finite value).
+std::string script_head(int width, int height, int font_points, const std::filesystem::path& png,
+                        std::optional<double> line_width = std::nullopt);
 
 /// A private directory for the data and scripts, removed with everything in it on scope exit
 /// (so also when drawing throws).

@@ -110,10 +110,7 @@ std::filesystem::path write_jitter_histogram(std::span<const double> period_jitt
   const int font = std::max(8, static_cast<int>(std::lround(14.0 * scale)));
   std::ostringstream script;
   script.imbue(std::locale::classic());
-  script << "set encoding utf8\n"
-         << "set terminal pngcairo enhanced size " << options.width << "," << options.height << " font 'sans,"
-         << font << "'\n"
-         << "set output " << gnuplot_path(drawn) << "\n"
+  script << plot_detail::script_head(options.width, options.height, font, drawn)
          << "set multiplot layout 1,2 title " << gnuplot_string(title) << " font '," << font + 2
          << "' noenhanced\n"
          << "set grid lc rgb '#d8d8d8'\n"

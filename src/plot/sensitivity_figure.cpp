@@ -40,9 +40,8 @@ std::filesystem::path write_sensitivity_figure(const Scenario& scenario,
   std::ostringstream script;
   script.imbue(std::locale::classic());
   script
-      << "set encoding utf8\nset terminal pngcairo enhanced size " << options.width << ","
-      << options.height * 6 / 10 << " font 'sans,14'\nset output " << gnuplot_path(drawn) << "\n"
-      << "set datafile missing '?'\nset grid lc rgb '#d8d8d8'\n"
+      << plot_detail::script_head(options.width, options.height * 6 / 10, 14, drawn)
+      << "set grid lc rgb '#d8d8d8'\n"
       << "set multiplot layout 1,2 title "
       << gnuplot_string("Synchronization error against sensor noise and latency — scenario \"" +
                         scenario.name + "\" (RMS after the warm-up; x: the watchdog's safe state)")

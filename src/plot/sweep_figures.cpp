@@ -99,17 +99,10 @@ Outcome outcome_of(const CaseResult& r, SyncTimeMeasure measure) {
 }
 
 /// Whole-figure font size and the script's common head.
-std::string script_head(const FigureOptions& options, const std::filesystem::path& drawn, int& font) {
+std::string sweep_script_head(const FigureOptions& options, const std::filesystem::path& drawn, int& font) {
   const double scale = std::min(options.width / 1600.0, options.height / 1000.0);
   font = std::max(8, static_cast<int>(std::lround(15.0 * scale)));
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s << "set encoding utf8\n"
-    << "set terminal pngcairo enhanced size " << options.width << "," << options.height << " font 'sans,"
-    << font << "'\n"
-    << "set output " << gnuplot_path(drawn) << "\n"
-    << "set datafile missing '?'\n";
-  return s.str();
+  return plot_detail::script_head(options.width, options.height, font, drawn);
 }
 
 std::string tics(const char* axis, const std::vector<double>& values) {
@@ -211,7 +204,7 @@ void draw_heat_map(const SweepSpec& spec, std::span<const CaseResult> results,
   int font = 0;
   std::ostringstream s;
   s.imbue(std::locale::classic());
-  s << script_head(options, drawn, font) << "set title " << lines_string(title) << " noenhanced\n"
+  s << sweep_script_head(options, drawn, font) << "set title " << lines_string(title) << " noenhanced\n"
     << "set xlabel " << gnuplot_string(px.key) << " noenhanced\n"
     << "set ylabel " << gnuplot_string(py.key) << " noenhanced\n"
     << "set xrange [-0.5:" << number(static_cast<double>(nx) - 0.5) << "]\n"
@@ -326,7 +319,7 @@ void draw_histogram(const SweepSpec& spec, std::span<const CaseResult> results,
   int font = 0;
   std::ostringstream s;
   s.imbue(std::locale::classic());
-  s << script_head(options, drawn, font) << "set multiplot layout 1,2 title " << lines_string(title)
+  s << sweep_script_head(options, drawn, font) << "set multiplot layout 1,2 title " << lines_string(title)
     << " noenhanced font '," << font + 1 << "'\n"
     << "set grid lc rgb '#d8d8d8'\n";
   // (a) the histogram.

@@ -4,14 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "integrate_with.hpp"
 #include "legsync/prosthesis/prosthesis_controller.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
-#include "legsync/sim/rodas3.hpp"
-#include "legsync/sim/rodas4.hpp"
-#include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/run_clock.hpp"
-#include "legsync/sim/runge_kutta4.hpp"
 
 namespace legsync {
 namespace {
@@ -86,23 +83,8 @@ SimulationResult simulate_sampled(const Scenario& scenario, const SimulationOpti
       }
       if (options.progress) options.progress(end);
     };
-    switch (sim.integrator) {
-      case IntegratorKind::dopri5:
-        integrate_dopri5<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rosenbrock23:
-        integrate_rosenbrock23<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rodas4:
-        integrate_rodas4<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rodas3:
-        integrate_rodas3<8>(plant, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rk4:
-        integrate_rk4<8>(plant, x, t0, t1, *sim.step, result.statistics, on_step);
-        break;
-    }
+    internal::integrate_with<8>(sim.integrator, plant, plant, x, t0, t1, adaptive, sim.step,
+                                result.statistics, on_step);
   };
 
   ClosedLoopState x = initial_state(scenario, trajectory);

@@ -5,14 +5,11 @@
 #include <sstream>
 #include <string>
 
+#include "integrate_with.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
 #include "legsync/sim/integration_error.hpp"
-#include "legsync/sim/rodas3.hpp"
-#include "legsync/sim/rodas4.hpp"
-#include "legsync/sim/rosenbrock23.hpp"
 #include "legsync/sim/run_clock.hpp"
-#include "legsync/sim/runge_kutta4.hpp"
 #include "legsync/sim/sampled_simulation.hpp"
 #include "legsync/sim/stiffness.hpp"
 #include "memoized_loop.hpp"
@@ -173,23 +170,8 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
     if (anti_phase && s > 0 && is_adaptive(sim.integrator)) {
       adaptive.initial_step = history.step_size_at(t0 - result.delay);
     }
-    switch (sim.integrator) {
-      case IntegratorKind::dopri5:
-        integrate_dopri5<8>(loop, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rosenbrock23:
-        integrate_rosenbrock23<8>(memoized, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rodas4:
-        integrate_rodas4<8>(memoized, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rodas3:
-        integrate_rodas3<8>(memoized, x, t0, t1, adaptive, result.statistics, on_step);
-        break;
-      case IntegratorKind::rk4:
-        integrate_rk4<8>(loop, x, t0, t1, *sim.step, result.statistics, on_step);
-        break;
-    }
+    internal::integrate_with<8>(sim.integrator, loop, memoized, x, t0, t1, adaptive, sim.step,
+                                result.statistics, on_step);
   }
   // Rounding may leave the last output time a hair past the last step's end.
   while (next_row < times.size()) {

@@ -18,8 +18,7 @@ namespace {
 
 constexpr const char* kFormat = "legsync sweep case 1";
 
-using internal::json_array;
-using internal::json_times;
+using internal::add_run_metrics;
 
 [[noreturn]] void bad(const std::string& what) {
   throw std::invalid_argument("not a sweep case result: " + what);
@@ -161,15 +160,7 @@ std::string format_case_result(const CaseResult& result, std::string_view spec_h
       {"wall_time_s", result.wall_time_s},
   };
   if (result.status == CaseStatus::ok && result.metrics) {
-    const RunMetrics& m = *result.metrics;
-    j["sync_time"] = json_times(m.sync_time);
-    j["tracking_time"] = json_times(m.tracking_time);
-    j["sync_tolerance_rad"] = json_array(m.sync_tolerance);
-    j["tracking_tolerance_rad"] = json_array(m.tracking_tolerance);
-    j["rms_es"] = json_array(m.rms_es);
-    j["rms_em"] = json_array(m.rms_em);
-    j["max_abs_tau_m"] = json_array(m.max_abs_tau_m);
-    j["max_abs_tau_s"] = json_array(m.max_abs_tau_s);
+    add_run_metrics(j, *result.metrics);
     j["steps"] = result.statistics.accepted_steps;
     j["rejected_steps"] = result.statistics.rejected_steps;
     j["rhs_evaluations"] = result.statistics.rhs_evaluations;

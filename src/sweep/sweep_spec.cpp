@@ -137,16 +137,10 @@ class SpecTable {
 
  private:
   [[nodiscard]] double as_number(const toml::node& node, std::string_view name) const {
-    double value = 0.0;
-    if (const auto* integer = node.as_integer()) {
-      value = static_cast<double>(integer->get());
-    } else if (const auto* floating = node.as_floating_point()) {
-      value = floating->get();
-    } else {
-      fail(name, node, "expected a number, got " + toml_type_name(node));
-    }
-    if (!std::isfinite(value)) fail(name, node, "expected a finite number, got " + number_text(value));
-    return value;
+    const std::optional<double> value = toml_number(node);
+    if (!value) fail(name, node, "expected a number, got " + toml_type_name(node));
+    if (!std::isfinite(*value)) fail(name, node, "expected a finite number, got " + number_text(*value));
+    return *value;
   }
 
   const toml::table& table_;
@@ -452,11 +446,12 @@ SweepSpec parse_sweep_spec(std::string_view text, const std::filesystem::path& s
     try {
       p.key = canonical(written);
       const toml::node& node = sweep_detail::find_node(base, p.key);
-      if (!sweep_detail::is_number(node)) {
+      const std::optional<double> base_value = toml_number(node);
+      if (!base_value) {
         throw KeyError(p.key + " is " + toml_type_name(node) +
                        " in the base scenario; a swept parameter is a number");
       }
-      p.base_value = sweep_detail::number_value(node);
+      p.base_value = *base_value;
     } catch (const KeyError& error) {
       throw SweepSpecError(t.key("key"),
                            "\"" + written + "\": " + error.what() + where(*t.table().get("key")));

@@ -145,13 +145,6 @@ toml::node& find_node(toml::table& document, std::string_view key) {
   return child_of(locate(document, parse_key(key)));
 }
 
-bool is_number(const toml::node& node) noexcept { return node.is_integer() || node.is_floating_point(); }
-
-double number_value(const toml::node& node) noexcept {
-  if (const auto* integer = node.as_integer()) return static_cast<double>(integer->get());
-  return node.as_floating_point()->get();
-}
-
 void set_number(toml::table& document, std::string_view key, double value) {
   const Location location = locate(document, parse_key(key));
   toml::node& node = child_of(location);

@@ -34,11 +34,6 @@ struct KeyStep {
 /// has: ...)"), the index out of range, or the part that is not a table or not an array.
 [[nodiscard]] toml::node& find_node(toml::table& document, std::string_view key);
 
-/// Whether the node is a TOML integer or float.
-[[nodiscard]] bool is_number(const toml::node& node) noexcept;
-/// The number a node holds (is_number must be true).
-[[nodiscard]] double number_value(const toml::node& node) noexcept;
-
 /// Sets the number at `key` (which must exist): an integer stays an integer when `value` is a
 /// whole number it can hold; otherwise the node becomes a float.
 void set_number(toml::table& document, std::string_view key, double value);

@@ -1,9 +1,16 @@
-// The Prothero-Robinson test problem for stiff integrators, and a fixed-step error harness.
+// The Prothero-Robinson test problem for stiff integrators, a fixed-step error harness, and
+// the error-control check every adaptive stiff integrator's test runs.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
 #include "legsync/sim/dense_step.hpp"
+#include "legsync/sim/dormand_prince.hpp"  // AdaptiveOptions
 
 namespace legsync::test {
 
@@ -37,6 +44,52 @@ double fixed_step_error(const Prothero& f, int steps, double t_end, StepFunction
     y = step.y1;
   }
   return std::abs(y[0] - std::cos(t_end));
+}
+
+/// One adaptive run of check_error_control: its tolerance (rtol = atol) and counts.
+struct AdaptiveRun {
+  double tolerance = 0.0;
+  IntegratorStatistics stats;
+};
+
+/// Integrates Prothero{-50} (y = cos t) over [0, 5] with `integrate` (called as an
+/// integrate_* function: system, y, t0, t1, options, stats, observer) at each tolerance, in
+/// decreasing order, and checks what any error control must give: dense steps that follow
+/// each other from 0 to exactly 5, an end value and a dense output (at a quarter, half and
+/// three quarters of every step) within 10 times the tolerance, and an error that falls with
+/// the tolerance. Returns the runs, for the method's own counts.
+template <class Integrate>
+std::vector<AdaptiveRun> check_error_control(std::initializer_list<double> tolerances,
+                                             Integrate&& integrate) {
+  const Prothero f{-50.0};
+  std::vector<AdaptiveRun> runs;
+  double previous = 1.0;
+  for (double tolerance : tolerances) {
+    SCOPED_TRACE(tolerance);
+    AdaptiveRun run;
+    run.tolerance = tolerance;
+    AdaptiveOptions options;
+    options.rtol = tolerance;
+    options.atol = tolerance;
+    StateVector<1> y(1.0);
+    double worst_dense = 0.0, last = 0.0;
+    integrate(f, y, 0.0, 5.0, options, run.stats, [&](const DenseStep<1>& step) {
+      EXPECT_DOUBLE_EQ(step.t0, last);
+      last = step.t1();
+      for (double theta : {0.25, 0.5, 0.75}) {
+        const double t = step.t0 + theta * step.h;
+        worst_dense = std::max(worst_dense, std::abs(step(t)[0] - std::cos(t)));
+      }
+    });
+    EXPECT_DOUBLE_EQ(last, 5.0);
+    const double error = std::abs(y[0] - std::cos(5.0));
+    EXPECT_LT(error, 10.0 * tolerance);
+    EXPECT_LT(worst_dense, 10.0 * tolerance);
+    EXPECT_LT(error, previous);
+    previous = error;
+    runs.push_back(run);
+  }
+  return runs;
 }
 
 }  // namespace legsync::test

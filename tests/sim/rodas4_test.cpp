@@ -8,10 +8,8 @@
 
 #include <cmath>
 
-#include "legsync/io/csv_table.hpp"
-#include "legsync/io/scenario_reader.hpp"
-#include "legsync/sim/simulate.hpp"
 #include "prothero.hpp"
+#include "reference_comparison.hpp"
 
 namespace legsync {
 namespace {
@@ -34,50 +32,18 @@ TEST(Rodas4, StiffProblemAtStepsFarBeyondExplicitStability) {
 }
 
 TEST(Rodas4, ErrorControlMeetsTheToleranceAndDenseOutputFollows) {
-  const Prothero f{-50.0};
-  double previous = 1.0;
-  for (double tolerance : {1e-4, 1e-6, 1e-8}) {
-    IntegratorStatistics stats;
-    AdaptiveOptions options;
-    options.rtol = tolerance;
-    options.atol = tolerance;
-    StateVector<1> y(1.0);
-    double worst_dense = 0.0, last = 0.0;
-    integrate_rodas4<1>(f, y, 0.0, 5.0, options, stats, [&](const DenseStep<1>& step) {
-      EXPECT_DOUBLE_EQ(step.t0, last);
-      last = step.t1();
-      for (double theta : {0.25, 0.5, 0.75}) {
-        const double t = step.t0 + theta * step.h;
-        worst_dense = std::max(worst_dense, std::abs(step(t)[0] - std::cos(t)));
-      }
-    });
-    EXPECT_DOUBLE_EQ(last, 5.0);
-    const double error = std::abs(y[0] - std::cos(5.0));
-    EXPECT_LT(error, 10.0 * tolerance) << tolerance;
-    EXPECT_LT(worst_dense, 10.0 * tolerance) << tolerance;
-    EXPECT_LT(error, previous);
-    EXPECT_EQ(stats.rhs_evaluations, 6 * stats.accepted_steps + 5 * stats.rejected_steps);
-    previous = error;
+  const auto runs = test::check_error_control({1e-4, 1e-6, 1e-8},
+                                              [](auto&&... arguments) { integrate_rodas4<1>(arguments...); });
+  for (const test::AdaptiveRun& run : runs) {
+    EXPECT_EQ(run.stats.rhs_evaluations, 6 * run.stats.accepted_steps + 5 * run.stats.rejected_steps)
+        << run.tolerance;
   }
 }
 
 TEST(Rodas4, PaperScenarioAgreesWithTheIndependentReference) {
-  Scenario scenario = read_scenario_file(std::string(LEGSYNC_TEST_DATA) + "/reference/paper-tight.toml");
-  scenario.simulation.integrator = IntegratorKind::rodas4;
-  scenario.simulation.rtol = 1e-8;
-  scenario.simulation.atol = 1e-10;
-  const SimulationResult result = simulate(scenario);
-  const CsvTable reference =
-      read_csv_table(std::string(LEGSYNC_TEST_DATA) + "/reference/paper-tight/timeseries.csv");
-  ASSERT_EQ(reference.rows(), result.rows.size());
-  double worst = 0.0;
-  const char* names[] = {"qm1", "qm2", "dqm1", "dqm2", "qs1", "qs2", "dqs1", "dqs2"};
-  for (std::size_t i = 0; i < reference.rows(); ++i) {
-    const OutputRow& r = result.rows[i];
-    const double ours[] = {r.qm[0], r.qm[1], r.dqm[0], r.dqm[1], r.qs[0], r.qs[1], r.dqs[0], r.dqs[1]};
-    for (int k = 0; k < 8; ++k) worst = std::max(worst, std::abs(ours[k] - reference.column(names[k])[i]));
-  }
-  EXPECT_LT(worst, 1e-6);
+  const test::ReferenceComparison d =
+      test::compare_with_reference("paper-tight", IntegratorKind::rodas4, 1e-8, 1e-10);
+  EXPECT_LT(std::max(d.angle, d.velocity), 1e-6);
 }
 
 }  // namespace
