@@ -51,9 +51,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   // U+00A7, U+3001 and U+FEF7 (the three ranges), U+00A0 (whitespace to toml++, not to TOML),
-  // and the backslash contexts of multi-line basic strings.
-  const std::string_view insertions[] = {"\xc2\xa7",   "\xe3\x80\x81",    "\xef\xbb\xb7",     "\xc2\xa0",
-                                         "\\\xc2\xa7", "\\ \xef\xbb\xb7", "\\\n \xe3\x80\x81"};
+  // the backslash contexts of multi-line basic strings, and quotes inside a value that starts
+  // with a digit or a sign (which toml++ reads ahead to its end).
+  const std::string_view insertions[] = {
+      "\xc2\xa7",        "\xe3\x80\x81",        "\xef\xbb\xb7",      "\xc2\xa0",
+      "\\\xc2\xa7",      "\\ \xef\xbb\xb7",     "\\\n \xe3\x80\x81", "1\"\xc2\xa7\"",
+      "+'\xef\xbb\xbd'", "1[\"\xe3\x80\x81\"]", "1.\"\xc2\xa7\""};
 #ifdef LEGSYNC_HAVE_DEATH_CALLBACK
   __sanitizer_set_death_callback(say_input);
 #endif

@@ -33,10 +33,13 @@ std::string describe_character(std::string_view text, std::size_t at) {
 /// __builtin_unreachable for every character in U+00A1..U+0499, U+2C5E..U+3057 (but U+3000)
 /// and U+FB26..U+FEFE (upstream issues 190 and 295; found here by fuzz/scenario_reader_fuzzer).
 /// The parser applies that test wherever whitespace may come: after keys, values and table
-/// headers; after any backslash in a multi-line basic string (to tell a line-ending backslash
-/// from an escape); and in the whitespace a line-ending backslash trims. TOML allows non-ASCII
-/// text only in strings and comments, so a non-ASCII character anywhere else is a syntax
-/// error anyway, reported here with its line and column. Inside a multi-line basic string, one
+/// headers; at every character of a value that starts with a digit or a sign, up to the next
+/// whitespace, `]`, `}`, `,` or `#` (quotes included); after any backslash in a multi-line
+/// basic string (to tell a line-ending backslash from an escape); and in the whitespace a
+/// line-ending backslash trims. TOML allows non-ASCII text only in strings and comments, so a
+/// non-ASCII character anywhere else is a syntax error anyway, reported here with its line and
+/// column; a quote that is not after a separator (whitespace, `=`, `[`, `{`, `,` or `.`), or is
+/// inside such a value, starts no string. Inside a multi-line basic string, one
 /// right after a backslash (or after a backslash and spaces) is not a valid escape either; one
 /// right after a line-ending backslash and the whitespace it trims is valid TOML, and is
 /// refused all the same.
@@ -45,6 +48,7 @@ void check_characters(std::string_view text, std::string_view source) {
   In in = In::code;
   std::size_t line = 1, line_start = 0;
   bool after_line_ending_backslash = false;
+  bool in_number = false;  // in code, inside a value that starts with a digit or a sign
   const auto refuse = [&](std::size_t at, const std::string& what) {
     throw TomlSyntaxError(std::string(source) + ":" + std::to_string(line) + ":" +
                           std::to_string(at - line_start + 1) + ": not valid TOML: " + what);
@@ -58,13 +62,35 @@ void check_characters(std::string_view text, std::string_view source) {
       line_start = i + 1;
     }
     switch (in) {
-      case In::code:
+      case In::code: {
         if (!ascii) {
           refuse(i, "a character that is not ASCII (" + describe_character(text, i) +
                         ") outside a string or a comment");
         }
+        // Where TOML starts a string or a value: after a separator. toml++ reads a value that
+        // starts with a digit or a sign ahead to the next terminator (parse_value's scan), so
+        // nothing up to there starts a string here either (`x = +"`, then a non-ASCII
+        // character, was a fuzzer's input).
+        const char before = i == 0 ? '\n' : text[i - 1];
+        const bool after_separator = before == ' ' || before == '\t' || before == '\r' || before == '\n' ||
+                                     before == '=' || before == '[' || before == '{' || before == ',' ||
+                                     before == '.';
+        if (in_number) {
+          if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ']' || c == '}' || c == ',' ||
+              c == '#') {
+            in_number = false;
+          } else {
+            break;
+          }
+        } else if (after_separator && ((c >= '0' && c <= '9') || c == '+' || c == '-')) {
+          in_number = true;
+          break;
+        }
         if (c == '#') {
           in = In::comment;
+        } else if ((c == '"' || c == '\'') && !after_separator) {
+          // A quote anywhere else is an error, which toml++ reports there or at the end of the
+          // value it is in; what follows it is not a string to either.
         } else if (starts(i, "\"\"\"")) {
           in = In::multiline_basic;
           i += 2;
@@ -77,6 +103,7 @@ void check_characters(std::string_view text, std::string_view source) {
           in = In::literal;
         }
         break;
+      }
       case In::comment:
         if (c == '\n') in = In::code;
         break;

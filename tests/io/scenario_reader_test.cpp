@@ -740,6 +740,15 @@ TEST(ScenarioSyntaxTest, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeToml) {
       {"AfterAnEscapesBackslash", "\"\"\"\\\"\"\\\xef\xbb\xb7.a", "1:8:", "U+FEF7"},
       // A backslash and spaces, then U+3001 (the second range): toml++ trims the spaces first.
       {"AfterABackslashAndSpaces", "s = \"\"\"a\\  \xe3\x80\x81\"\"\"\n", "1:12:", "U+3001"},
+      // A later fuzzer's input: toml++ reads a value that starts with a sign or a digit ahead
+      // to its end, quotes included, so `+"` starts no string.
+      {"InAValueThatStartsWithASign",
+       "# [\nen =+\"pap\xef\xbb\xbd"
+       "0.2\n",
+       "2:10:", "U+FEFD"},
+      {"InAValueThatStartsWithADigit", "x = [1[\"\xe3\x80\x81\"]]\n", "1:9:", "U+3001"},
+      // A quote glued to a value's end (`true"`) starts no string either.
+      {"AfterAQuoteGluedToAValue", "x = true\"\xc2\xa7\"\n", "1:10:", "U+00A7"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -772,6 +781,19 @@ TEST(ScenarioSyntaxTest, NonAsciiInStringsAndCommentsIsStillRead) {
   EXPECT_EQ(parse_scenario(text.str()).name, "a b\xc2\xa7");
   text.set("", "name", "'\xc2\xa7'");
   EXPECT_EQ(parse_scenario(text.str()).name, "\xc2\xa7");
+  // Strings after every separator TOML has: `=` without a space, `[` and `,` in an array
+  // (the recording's column names), a dotted key's `.` (`notes` is no key of a scenario:
+  // refused by name, after toml++ has read it).
+  text.set("", "name", "\"x\"");
+  std::string glued = text.str();
+  glued.replace(glued.find("name = \"x\""), 10, "name=\"\xc2\xa7\"");
+  EXPECT_EQ(parse_scenario(glued).name, "\xc2\xa7");
+  try {
+    (void)parse_scenario("notes.\"\xc2\xa7\" = [\"\xc2\xa7\",\"\xd1\x93\"]\n" + text.str(), "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(Contains(error.what(), "unknown key")) << error.what();
+  }
 }
 
 class TemporaryDirectory {
