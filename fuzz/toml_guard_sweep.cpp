@@ -1,12 +1,16 @@
-// Deterministic companion of scenario_reader_fuzzer (scripts/fuzz.sh runs it first): into each
-// seed file it inserts, at every byte position, each of the characters that make toml++ 3.3's
-// whitespace test undefined (one from each range named in src/io/toml_text.cpp, alone and after
-// a backslash), and reads the result with legsync::parse_toml_text: the guard and the parser
-// that every TOML file legsync reads goes through. (What the reader does after that is the
-// fuzzer's part; leaving it out keeps the sweep to seconds.) libFuzzer found these characters
-// one context at a time: after a value, in a table header, after a line-ending backslash,
-// after an escape's backslash. This visits every context the seeds have, in every build of the
-// fuzzers (address and undefined-behaviour sanitizers, which abort on the first report).
+// Deterministic companion of scenario_reader_fuzzer (scripts/fuzz.sh runs it first). toml++
+// 3.3's whitespace test is undefined for some non-ASCII characters (src/io/toml_text.cpp), and
+// parse_toml_text, which every TOML file legsync reads goes through, guards against it twice:
+// a guard that refuses them where TOML allows none, and stand-ins for all of them during the
+// parse. This checks both, under the fuzz build's sanitizers (which abort on the first report):
+// - the stand-ins' ranges are complete: toml++'s test, called on every other code point, is
+//   defined (and finds the 20 whitespace characters it lists);
+// - into each seed file it inserts, at every byte position, each of the troublesome characters
+//   (one from each range, alone, after a backslash, and inside values that start with a digit
+//   or a sign) and parses the result. libFuzzer found such contexts one at a time: after a
+//   value, in a table header, after a line-ending backslash, after an escape's backslash,
+//   inside a number, after a quoted key part. (What the reader does after parsing is the
+//   fuzzer's part; leaving it out keeps the sweep to seconds.)
 //
 // A bug is a sanitizer report, a crash, or an exception other than TomlSyntaxError.
 // Usage: toml_guard_sweep SEED.toml...
@@ -34,7 +38,8 @@ std::size_t current_at = 0;
 std::string current_text;
 
 void say_input() {
-  std::fprintf(stderr, "toml_guard_sweep: the report came while reading %s with an insertion at byte %zu\n",
+  std::fprintf(stderr,
+               "toml_guard_sweep: the report came while checking %s, at %zu (a byte or a code point)\n",
                current_seed, current_at);
   if (std::FILE* out = std::fopen("toml_guard_sweep-finding.toml", "wb")) {
     std::fwrite(current_text.data(), 1, current_text.size(), out);
@@ -60,6 +65,19 @@ int main(int argc, char** argv) {
 #ifdef LEGSYNC_HAVE_DEATH_CALLBACK
   __sanitizer_set_death_callback(say_input);
 #endif
+  // The stand-ins' ranges are complete: toml++'s test is defined for every other character
+  // (a sanitizer ends the process here otherwise). The fuzz build has toml++ header-only.
+  current_seed = "toml::impl::is_non_ascii_horizontal_whitespace on every code point outside the ranges";
+  long defined = 0;
+  for (char32_t c = 0x80; c <= 0x10FFFF; ++c) {
+    if (legsync::toml_whitespace_test_is_undefined(c)) continue;
+    current_at = c;
+    if (toml::impl::is_non_ascii_horizontal_whitespace(c)) ++defined;
+  }
+  if (defined != 20) {
+    std::fprintf(stderr, "toml_guard_sweep: %ld non-ASCII whitespace characters, expected 20\n", defined);
+    return 1;
+  }
   long accepted = 0, refused = 0;
   for (int arg = 1; arg < argc; ++arg) {
     std::ifstream in(argv[arg], std::ios::binary);

@@ -1,7 +1,10 @@
 #include "io/toml_text.hpp"
 
+#include <array>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <utility>
 
 namespace legsync {
 namespace {
@@ -156,17 +159,178 @@ void check_characters(std::string_view text, std::string_view source) {
   }
 }
 
+// ---------------------------------------------------------------------------------------
+// Stand-ins: the safety net under check_characters. Whatever the context, toml++ never sees a
+// character whose whitespace test is undefined: each is replaced, before parsing, by a
+// character of the Supplementary Private Use Area-A (U+F0000 on), for which the test returns
+// false at once, as it would for the original in a fixed toml++ (none of them is whitespace).
+// Both are plain text to TOML wherever either may stand, so the document parses the same, and
+// its strings and keys (and a parse error's message) get the originals back afterwards.
+
+struct CodePointRange {
+  char32_t first;
+  char32_t last;
+};
+/// Where is_non_ascii_horizontal_whitespace reaches __builtin_unreachable (from its bit mask).
+constexpr std::array<CodePointRange, 4> kUndefinedRanges = {
+    {{0xA1, 0x499}, {0x2C5E, 0x2FFF}, {0x3001, 0x3057}, {0xFB26, 0xFEFE}}};
+constexpr char32_t kStandInBase = 0xF0000;
+
+constexpr char32_t stand_in_count() {
+  char32_t count = 0;
+  for (const CodePointRange& range : kUndefinedRanges) count += range.last - range.first + 1;
+  return count;
+}
+constexpr char32_t kStandInCount = stand_in_count();
+
+std::optional<char32_t> stand_in_for(char32_t c) {
+  char32_t offset = 0;
+  for (const CodePointRange& range : kUndefinedRanges) {
+    if (c >= range.first && c <= range.last) return kStandInBase + offset + (c - range.first);
+    offset += range.last - range.first + 1;
+  }
+  return std::nullopt;
+}
+
+std::optional<char32_t> original_of(char32_t c) {
+  if (c < kStandInBase || c >= kStandInBase + kStandInCount) return std::nullopt;
+  char32_t offset = c - kStandInBase;
+  for (const CodePointRange& range : kUndefinedRanges) {
+    const char32_t size = range.last - range.first + 1;
+    if (offset < size) return range.first + offset;
+    offset -= size;
+  }
+  return std::nullopt;
+}
+
+/// The code point of the shortest-form UTF-8 sequence at text[at] (toml++'s decoder refuses
+/// any other) and its length; nullopt for ASCII or anything that is not such a sequence.
+std::optional<std::pair<char32_t, std::size_t>> decode(std::string_view text, std::size_t at) {
+  const auto byte = static_cast<unsigned char>(text[at]);
+  const std::size_t length = byte >= 0xF8 ? 0 : byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC2 ? 2 : 0;
+  if (length == 0 || at + length > text.size()) return std::nullopt;
+  char32_t c = byte & (0x7F >> length);
+  for (std::size_t i = 1; i < length; ++i) {
+    const auto next = static_cast<unsigned char>(text[at + i]);
+    if ((next & 0xC0) != 0x80) return std::nullopt;
+    c = (c << 6) | (next & 0x3F);
+  }
+  const char32_t smallest = length == 2 ? 0x80 : length == 3 ? 0x800 : 0x10000;
+  if (c < smallest || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return std::nullopt;
+  return std::pair{c, length};
+}
+
+void append_utf8(std::string& out, char32_t c) {
+  if (c < 0x800) {
+    out += static_cast<char>(0xC0 | (c >> 6));
+  } else if (c < 0x10000) {
+    out += static_cast<char>(0xE0 | (c >> 12));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (c >> 18));
+    out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+  }
+  out += static_cast<char>(0x80 | (c & 0x3F));
+}
+
+/// `text` with every character of kUndefinedRanges replaced by its stand-in; nullopt when it
+/// has none (the common case: the text is parsed as it is). A stand-in in the text itself
+/// would come back as another character, so it is refused, with its line and column.
+std::optional<std::string> with_stand_ins(std::string_view text, std::string_view source) {
+  std::optional<std::string> out;
+  std::size_t line = 1, line_start = 0, copied = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+    const auto decoded = decode(text, i);
+    if (!decoded) continue;
+    const auto [c, length] = *decoded;
+    if (original_of(c)) {
+      char position[64];
+      std::snprintf(position, sizeof position, ":%zu:%zu: ", line, i - line_start + 1);
+      char what[128];
+      std::snprintf(what, sizeof what,
+                    "U+%05X, a private-use character that legsync reserves (U+%05X..U+%05X): not accepted",
+                    static_cast<unsigned>(c), static_cast<unsigned>(kStandInBase),
+                    static_cast<unsigned>(kStandInBase + kStandInCount - 1));
+      throw TomlSyntaxError(std::string(source) + position + "not valid TOML: " + what);
+    }
+    if (const auto stand_in = stand_in_for(c)) {
+      if (!out) out.emplace().reserve(text.size() + 64);
+      out->append(text.substr(copied, i - copied));
+      append_utf8(*out, *stand_in);
+      copied = i + length;
+    }
+    i += length - 1;
+  }
+  if (out) out->append(text.substr(copied));
+  return out;
+}
+
+/// `text` with each stand-in replaced by its original again.
+void restore_originals(std::string& text) {
+  std::string out;
+  std::size_t copied = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto decoded = decode(text, i);
+    if (!decoded) continue;
+    const auto [c, length] = *decoded;
+    if (const auto original = original_of(c)) {
+      out.append(text, copied, i - copied);
+      append_utf8(out, *original);
+      copied = i + length;
+    }
+    i += length - 1;
+  }
+  if (copied == 0) return;
+  out.append(text, copied, std::string::npos);
+  text = std::move(out);
+}
+
+/// The same for every string and key below `node`. Keys cannot change in place, so a table's
+/// nodes are moved out and back (moves keep source positions, copies do not) under keys that
+/// keep theirs.
+void restore_originals(toml::node& node) {
+  if (toml::table* table = node.as_table()) {
+    toml::table rebuilt;
+    rebuilt.is_inline(table->is_inline());
+    for (auto&& [key, value] : *table) {
+      restore_originals(value);
+      std::string name(key.str());
+      restore_originals(name);
+      rebuilt.insert(toml::key(std::move(name), key.source()), std::move(value));
+    }
+    // Moved back, not assigned: the table keeps its own source position too.
+    table->clear();
+    for (auto&& [key, value] : rebuilt) table->insert(key, std::move(value));
+  } else if (toml::array* array = node.as_array()) {
+    for (toml::node& element : *array) restore_originals(element);
+  } else if (toml::value<std::string>* string = node.as_string()) {
+    restore_originals(string->get());
+  }
+}
+
 }  // namespace
+
+bool toml_whitespace_test_is_undefined(char32_t c) noexcept { return stand_in_for(c).has_value(); }
 
 toml::table parse_toml_text(std::string_view text, std::string_view source) {
   check_characters(text, source);
+  const std::optional<std::string> protected_text = with_stand_ins(text, source);
   try {
-    return toml::parse(text, source);
+    if (!protected_text) return toml::parse(text, source);
+    toml::table document = toml::parse(*protected_text, source);
+    restore_originals(document);
+    return document;
   } catch (const toml::parse_error& error) {
     const toml::source_position begin = error.source().begin;
+    std::string description(error.description());
+    restore_originals(description);
     throw TomlSyntaxError(std::string(source) + ":" + std::to_string(begin.line) + ":" +
-                          std::to_string(begin.column) +
-                          ": not valid TOML: " + std::string(error.description()));
+                          std::to_string(begin.column) + ": not valid TOML: " + description);
   }
 }
 

@@ -19,11 +19,19 @@ class TomlSyntaxError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// The document of `text`, named `source` in messages. Before toml++ 3.3 (Debian 12's) sees
-/// the text, refuses the non-ASCII characters that would reach its undefined behaviour (see
-/// toml_text.cpp): TOML allows them in none of those places, except text that starts right
-/// after a multi-line string's line-ending backslash, which is refused too.
+/// The document of `text`, named `source` in messages. toml++ 3.3 (Debian 12's) has undefined
+/// behaviour on some non-ASCII characters wherever it tests for whitespace (toml_text.cpp), so:
+/// first a guard refuses a non-ASCII character where TOML allows none, with its line and
+/// column (and right after a multi-line string's line-ending backslash, where TOML allows one);
+/// then every character with the undefined test is replaced by a private-use stand-in for the
+/// parse, and put back in the document's strings and keys and in toml++'s messages. A stand-in
+/// in the text itself (U+F0000 on, see the message) is refused.
 [[nodiscard]] toml::table parse_toml_text(std::string_view text, std::string_view source);
+
+/// Whether toml++ 3.3's test for non-ASCII whitespace is undefined for `c` (the characters
+/// parse_toml_text gives it stand-ins for); fuzz/toml_guard_sweep.cpp checks, under the
+/// sanitizers, that it is defined for every other one.
+[[nodiscard]] bool toml_whitespace_test_is_undefined(char32_t c) noexcept;
 
 /// The value of a TOML number, integer or float alike (`15` is 15.0, as every legsync file
 /// reads numbers); nullopt for a node of any other type. May be non-finite (`nan`, `inf`):

@@ -796,6 +796,60 @@ TEST(ScenarioSyntaxTest, NonAsciiInStringsAndCommentsIsStillRead) {
   }
 }
 
+// Under the guard, a safety net (src/io/toml_text.cpp): toml++ never sees a character whose
+// whitespace test is undefined, whatever the context, because each is replaced by a private-use
+// stand-in before parsing and put back in every string and key afterwards. This checks the
+// putting back; the fuzz build's toml_guard_sweep checks, under the sanitizers, that no other
+// character reaches the undefined test.
+TEST(ScenarioSyntaxTest, CharactersOfEveryUndefinedRangeComeBackInStringsKeysAndPositions) {
+  // U+00E9, U+2C60, U+3005 and U+FEF7: one from each range, and U+00A0 (no stand-in).
+  const std::string every = "\xc3\xa9 \xe2\xb1\xa0 \xe3\x80\x85 \xef\xbb\xb7 \xc2\xa0.";
+  TomlText text = paper_text();
+  text.set("", "name", "\"" + every + "\" # " + every);
+  EXPECT_EQ(parse_scenario(text.str()).name, every);
+  text.set("", "name", "[\"" + every + "\", '" + every + "']");
+  try {
+    (void)parse_scenario(text.str(), "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_EQ(error.key(), "name");
+    // The node kept its place: the line of `name` in the paper scenario.
+    const std::string paper(paper_scenario_text());
+    const auto line = std::count(paper.begin(), paper.begin() + paper.find("\nname = ") + 1, '\n') + 1;
+    EXPECT_TRUE(Contains(error.what(), "(line " + std::to_string(line) + ")")) << error.what();
+  }
+  // A key with them, in the last table ([metrics]) after them: named as written.
+  TomlText keyed = paper_text();
+  keyed.set("", "name", "\"" + every + "\"");
+  keyed.append("\"" + every + "\" = 1");
+  const std::string document = keyed.str();
+  try {
+    (void)parse_scenario(document, "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(Contains(error.what(), every)) << error.what();
+  }
+  // The stand-ins themselves (U+F0000 on) are refused, with their place.
+  TomlText reserved = paper_text();
+  reserved.set("", "name", "\"a\xf3\xb0\x80\x80\"");
+  try {
+    (void)parse_scenario(reserved.str(), "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(Contains(error.what(), "U+F0000, a private-use character that legsync reserves"))
+        << error.what();
+  }
+  // A later fuzzer's input, which the guard alone let through: a key whose quoted part is a
+  // space, then U+00CE. Refused by toml++ now, with the character as written.
+  try {
+    (void)parse_scenario("4e.' '\xc3\x8e", "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(Contains(error.what(), "u.toml:1:")) << error.what();
+    EXPECT_TRUE(Contains(error.what(), "not valid TOML")) << error.what();
+  }
+}
+
 class TemporaryDirectory {
  public:
   TemporaryDirectory() {
