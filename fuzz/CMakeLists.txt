@@ -15,8 +15,9 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/src/trajectory/recording.cpp)
   legsync_fuzzer(recording_reader_fuzzer recording_reader_fuzzer.cpp)
 endif()
 
-# Not a libFuzzer target: every seed with each troublesome character at every position (see the
-# file), built with the same sanitizers; scripts/fuzz.sh runs it before the fuzzers.
+# Not a libFuzzer target: toml++'s whitespace test on every code point outside the stand-ins'
+# ranges, and the seeds with each troublesome character at every position (see the file), built
+# with the same sanitizers; scripts/fuzz.sh runs it before the fuzzers.
 add_executable(toml_guard_sweep toml_guard_sweep.cpp)
 # It calls the library's internal parse_toml_text (src/io/toml_text.hpp), with toml++ header-only
 # as the library is built here.

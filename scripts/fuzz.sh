@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes the readers: builds the libFuzzer targets of fuzz/ with clang (address and
 # undefined-behaviour sanitizers, LEGSYNC_BUILD_FUZZERS) in build-fuzz/, runs toml_guard_sweep
-# over four scenario seeds (every troublesome character at every position of each, see
-# fuzz/toml_guard_sweep.cpp), then runs each fuzzer for SECONDS (default 60) from its
+# (toml++'s whitespace test on every code point, and every troublesome character at every
+# position of four scenario seeds; see fuzz/toml_guard_sweep.cpp), then runs each fuzzer for SECONDS (default 60) from its
 # checked-in corpus (fuzz/corpus/<reader>/). Fails on any
 # finding: a crash, an exception other than the reader's own error, a sanitizer report, a
 # hang (one input for longer than LEGSYNC_FUZZ_TIMEOUT seconds, default 30) or running out
@@ -44,8 +44,9 @@ sweep_start=$(date +%s)
 sweep_log="$build/findings/toml_guard_sweep.log"
 # In findings/, where it leaves the input of a finding (toml_guard_sweep-finding.toml).
 build_path=$(cd "$build" && pwd)
-# Four seeds that hold every state of the guard (code, comments, all four kinds of string, line-
-# ending backslashes, escapes): about 27000 inputs, 10 s. Every seed would take minutes.
+# First toml++'s whitespace test on every code point outside the stand-ins' ranges, then four
+# seeds that hold every state of the guard (code, comments, all four kinds of string, line-
+# ending backslashes, escapes, numbers): about 43000 inputs, 10-20 s. Every seed: minutes.
 seeds=()
 for seed in strings-every-kind paper reference-paper-antiphase broken-backslash-non-ascii; do
   seeds+=("$PWD/fuzz/corpus/scenario/$seed.toml")
