@@ -9,25 +9,32 @@
 namespace legsync {
 namespace {
 
-/// "U+00A7" for the UTF-8 sequence at `text[at]`, or "byte 0xD1" when it is not one.
-std::string describe_character(std::string_view text, std::size_t at) {
+/// The code point of the shortest-form UTF-8 sequence at text[at] (toml++'s decoder refuses
+/// any other) and its length; nullopt for ASCII or anything that is not such a sequence.
+std::optional<std::pair<char32_t, std::size_t>> decode(std::string_view text, std::size_t at) {
   const auto byte = static_cast<unsigned char>(text[at]);
-  const int length = byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC0 ? 2 : 0;
-  char buffer[16];
-  if (length > 0 && at + static_cast<std::size_t>(length) <= text.size()) {
-    char32_t c = byte & (0x7F >> length);
-    bool valid = true;
-    for (int i = 1; i < length; ++i) {
-      const auto next = static_cast<unsigned char>(text[at + static_cast<std::size_t>(i)]);
-      valid = valid && (next & 0xC0) == 0x80;
-      c = (c << 6) | (next & 0x3F);
-    }
-    if (valid) {
-      std::snprintf(buffer, sizeof buffer, "U+%04X", static_cast<unsigned>(c));
-      return buffer;
-    }
+  const std::size_t length = byte >= 0xF8 ? 0 : byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC2 ? 2 : 0;
+  if (length == 0 || at + length > text.size()) return std::nullopt;
+  char32_t c = byte & (0x7F >> length);
+  for (std::size_t i = 1; i < length; ++i) {
+    const auto next = static_cast<unsigned char>(text[at + i]);
+    if ((next & 0xC0) != 0x80) return std::nullopt;
+    c = (c << 6) | (next & 0x3F);
   }
-  std::snprintf(buffer, sizeof buffer, "byte 0x%02X", byte);
+  const char32_t smallest = length == 2 ? 0x80 : length == 3 ? 0x800 : 0x10000;
+  if (c < smallest || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return std::nullopt;
+  return std::pair{c, length};
+}
+
+/// "U+00A7" for the UTF-8 sequence at `text[at]`, or "byte 0xD1" when it is not one (as decode
+/// reads it: an overlong or surrogate sequence is not one).
+std::string describe_character(std::string_view text, std::size_t at) {
+  char buffer[16];
+  if (const auto decoded = decode(text, at)) {
+    std::snprintf(buffer, sizeof buffer, "U+%04X", static_cast<unsigned>(decoded->first));
+  } else {
+    std::snprintf(buffer, sizeof buffer, "byte 0x%02X", static_cast<unsigned char>(text[at]));
+  }
   return buffer;
 }
 
@@ -201,23 +208,6 @@ std::optional<char32_t> original_of(char32_t c) {
     offset -= size;
   }
   return std::nullopt;
-}
-
-/// The code point of the shortest-form UTF-8 sequence at text[at] (toml++'s decoder refuses
-/// any other) and its length; nullopt for ASCII or anything that is not such a sequence.
-std::optional<std::pair<char32_t, std::size_t>> decode(std::string_view text, std::size_t at) {
-  const auto byte = static_cast<unsigned char>(text[at]);
-  const std::size_t length = byte >= 0xF8 ? 0 : byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC2 ? 2 : 0;
-  if (length == 0 || at + length > text.size()) return std::nullopt;
-  char32_t c = byte & (0x7F >> length);
-  for (std::size_t i = 1; i < length; ++i) {
-    const auto next = static_cast<unsigned char>(text[at + i]);
-    if ((next & 0xC0) != 0x80) return std::nullopt;
-    c = (c << 6) | (next & 0x3F);
-  }
-  const char32_t smallest = length == 2 ? 0x80 : length == 3 ? 0x800 : 0x10000;
-  if (c < smallest || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return std::nullopt;
-  return std::pair{c, length};
 }
 
 void append_utf8(std::string& out, char32_t c) {
