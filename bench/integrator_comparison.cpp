@@ -16,6 +16,7 @@
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/timeseries_csv.hpp"
+#include "legsync/io/timeseries_npy.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/run_clock.hpp"
 #include "legsync/sim/simulate.hpp"
@@ -66,6 +67,8 @@ namespace {
 /// chattering limit cycle inside the boundary layer instead of diverging (the saturation bounds
 /// the torque) and the error jumps to 3e-4 rad and 1.6e-2 rad/s (docs/performance.md).
 /// 4e-4 s is the cheapest round step inside the limit, 1e-4 s an accurate one.
+/// The tolerance set of the scenario's own rtol and atol (default_tolerance_sets).
+constexpr std::string_view kScenarioToleranceSet = "scenario";
 constexpr double kRk4StepNearLimit = 4e-4;
 constexpr double kRk4StepAccurate = 1e-4;
 
@@ -179,7 +182,7 @@ ErrorSummary compare_with_reference(const std::vector<OutputRow>& rows, double o
 }
 
 std::vector<ToleranceSet> default_tolerance_sets() {
-  return {{"scenario", 0.0, 0.0}, {"tight", 1e-8, 1e-10}};
+  return {{std::string(kScenarioToleranceSet), 0.0, 0.0}, {"tight", 1e-8, 1e-10}};
 }
 
 namespace {
@@ -309,13 +312,15 @@ void time_rows(const Scenario& scenario, const MasterTrajectory& trajectory, con
   comparison.unit_costs.jacobian = time_statistics(jacobian_cpu).median;
 }
 
-/// The CSV of a run of the scenario as it is (its own integrator and tolerances): formatting
-/// alone and the whole write (a temporary folder, removed after), each `repetitions` times,
-/// against the run's own wall time.
+/// The time series files of a run of the scenario as it is (its own integrator and
+/// tolerances): the CSV's formatting alone, and each file written into a new file and over the
+/// one before (a temporary folder, removed after), each `repetitions` times, against the run's
+/// own wall time.
 CsvMeasurement measure_csv(const Scenario& scenario, int repetitions) {
   CsvMeasurement csv;
   csv.integrator = std::string(to_string(scenario.simulation.integrator));
-  std::vector<double> simulation, write, format;
+  std::vector<double> simulation, format;
+  std::vector<double> csv_new, csv_replacing, npy_new, npy_replacing;
   SimulationResult result;
   for (int r = 0; r < repetitions; ++r) {
     result = simulate(scenario);
@@ -325,18 +330,26 @@ CsvMeasurement measure_csv(const Scenario& scenario, int repetitions) {
   const std::filesystem::path folder =
       std::filesystem::temp_directory_path() / ("legsync-bench-csv-" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);
-  const std::filesystem::path file = folder / "timeseries.csv";
+  const auto time_write = [&](const std::filesystem::path& file, auto write, std::vector<double>& new_file,
+                              std::vector<double>& replacing) {
+    std::filesystem::remove(file);
+    RunClock clock;
+    write(file, result.rows);
+    new_file.push_back(clock.wall_s());
+    clock = RunClock();
+    write(file, result.rows);
+    replacing.push_back(clock.wall_s());
+    return std::filesystem::file_size(file);
+  };
   try {
     for (int r = 0; r < repetitions; ++r) {
       {
         const RunClock clock;
         const std::string text = format_timeseries_csv(result.rows);
         format.push_back(clock.wall_s());
-        csv.bytes = text.size();
       }
-      const RunClock clock;
-      write_timeseries_csv(file, result.rows);
-      write.push_back(clock.wall_s());
+      csv.csv.bytes = time_write(folder / "timeseries.csv", write_timeseries_csv, csv_new, csv_replacing);
+      csv.npy.bytes = time_write(folder / "timeseries.npy", write_timeseries_npy, npy_new, npy_replacing);
     }
   } catch (...) {
     std::error_code ignored;
@@ -346,8 +359,11 @@ CsvMeasurement measure_csv(const Scenario& scenario, int repetitions) {
   std::error_code ignored;
   std::filesystem::remove_all(folder, ignored);
   csv.simulation = time_statistics(simulation);
-  csv.write = time_statistics(write);
   csv.format = time_statistics(format);
+  csv.csv.new_file = time_statistics(csv_new);
+  csv.csv.replacing = time_statistics(csv_replacing);
+  csv.npy.new_file = time_statistics(npy_new);
+  csv.npy.replacing = time_statistics(npy_replacing);
   return csv;
 }
 
@@ -666,12 +682,42 @@ void print_comparison(std::ostream& out, const ScenarioComparison& comparison) {
   }
   if (comparison.csv) {
     const CsvMeasurement& csv = *comparison.csv;
-    out << "\n  CSV write: " << format_ms(csv.write.median) << " ms for " << csv.rows << " rows ("
-        << std::setprecision(3) << static_cast<double>(csv.bytes) / 1e6 << " MB; formatting alone "
-        << format_ms(csv.format.median) << " ms), " << format_ratio(csv.simulation.median / csv.write.median)
-        << " times faster than the simulation (" << csv.integrator << ", " << format_ms(csv.simulation.median)
-        << " ms wall)\n"
-        << std::defaultfloat;
+    const double simulation = csv.simulation.median;
+    // The fastest run of the comparison at the scenario's own tolerances, for the second ratio.
+    const Measurement* fastest = nullptr;
+    for (const Measurement& m : comparison.measurements) {
+      if (m.failure.empty() && m.tolerance_set == kScenarioToleranceSet &&
+          (fastest == nullptr || m.wall.median < fastest->wall.median)) {
+        fastest = &m;
+      }
+    }
+    const std::string fastest_name = fastest != nullptr ? fastest->method : std::string("-");
+    const double fastest_s = fastest != nullptr ? fastest->wall.median : 0.0;
+    out << "\n  the time series of the scenario's own run (" << csv.integrator << ", "
+        << format_ms(simulation) << " ms wall; the fastest run above: " << fastest_name << ", "
+        << format_ms(fastest_s) << " ms) for " << csv.rows
+        << " rows,\n  written into a new file (as `legsync run` does: it removes an earlier run's results "
+        << "first) and over the file before; x = the run's wall time / the write's (> 1: the write is "
+        << "faster);\n  the CSV's formatting alone (in memory) " << format_ms(csv.format.median) << " ms\n";
+    // clang-format off
+    const std::vector<std::pair<std::string, std::size_t>> file_header = {
+        {"file", 15}, {"MB", 5}, {"new ms", 7}, {"x " + csv.integrator, 10}, {"x fastest", 10},
+        {"replacing ms", 13}, {"x " + csv.integrator, 10}, {"x fastest", 10}};
+    // clang-format on
+    std::vector<std::vector<std::string>> file_rows;
+    for (const auto& [name, file] :
+         {std::pair{"timeseries.csv", &csv.csv}, std::pair{"timeseries.npy", &csv.npy}}) {
+      std::ostringstream megabytes;
+      megabytes << std::fixed << std::setprecision(2) << static_cast<double>(file->bytes) / 1e6;
+      const auto ratio = [](double run_s, double write_s) {
+        return run_s > 0.0 ? format_ratio(run_s / write_s) : std::string("-");
+      };
+      file_rows.push_back({name, megabytes.str(), format_ms(file->new_file.median),
+                           ratio(simulation, file->new_file.median), ratio(fastest_s, file->new_file.median),
+                           format_ms(file->replacing.median), ratio(simulation, file->replacing.median),
+                           ratio(fastest_s, file->replacing.median)});
+    }
+    print_table(out, file_header, file_rows);
   }
   out << "\n";
   print_goal(out, comparison);

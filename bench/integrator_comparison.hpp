@@ -137,7 +137,7 @@ struct ToleranceSet {
 
 struct ComparisonOptions {
   int repetitions = 21;  ///< timed runs per method; the median is reported
-  bool csv = true;       ///< also time the CSV of the scenario's own run (CsvMeasurement)
+  bool csv = true;       ///< also time the time series files of the scenario's own run (CsvMeasurement)
   std::vector<ToleranceSet> tolerance_sets = default_tolerance_sets();
   /// Progress messages (stderr in `legsync bench`); may be empty.
   std::function<void(const std::string&)> progress;
@@ -183,11 +183,18 @@ struct UnitCosts {
   double jacobian = 0.0;         ///< ClosedLoop::linearize (J and df/dt)
 };
 
-/// The CSV written from the rows of a run of the scenario as it is.
+/// One time series file written from the rows of a run, wall times.
+struct FileWriteTimes {
+  std::size_t bytes = 0;
+  TimeStatistics new_file;   ///< into a folder without the file (the earlier one removed, untimed)
+  TimeStatistics replacing;  ///< over the file of the repetition before (its pages freed on the way)
+};
+
+/// The time series written from the rows of a run of the scenario as it is (its own integrator).
 struct CsvMeasurement {
   std::size_t rows = 0;
-  std::size_t bytes = 0;
-  TimeStatistics write;       ///< write_timeseries_csv into a temporary folder, wall time
+  FileWriteTimes csv;         ///< write_timeseries_csv
+  FileWriteTimes npy;         ///< write_timeseries_npy
   TimeStatistics format;      ///< format_timeseries_csv alone (in memory), wall time
   TimeStatistics simulation;  ///< legsync::simulate of the scenario with its own integrator, wall time
   std::string integrator;     ///< the scenario's integrator

@@ -1,11 +1,13 @@
 // The simulator's costs under Google Benchmark: one evaluation of the closed loop's right-hand
-// side, of its analytic Jacobian and of one output row at states along the paper run, and a whole run
-// of the paper scenario and of the walking scenario (a recorded gait) by every method of the integrator
-// comparison (integrator_comparison.hpp) at the scenario's tolerances, with its CPU time,
-// right-hand-side evaluations and steps as counters. `legsync bench` is the comparison itself, with the
-// errors against the reference.
+// side, of its analytic Jacobian and of one output row at states along the paper run, writing the paper
+// run's timeseries.csv and timeseries.npy, and a whole run of the paper scenario and of the walking
+// scenario (a recorded gait) by every method of the integrator comparison (integrator_comparison.hpp) at the
+// scenario's tolerances, with its CPU time, right-hand-side evaluations and steps as counters. `legsync
+// bench` is the comparison itself, with the errors against the reference.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -14,6 +16,8 @@
 
 #include "integrator_comparison.hpp"
 #include "legsync/io/scenario_reader.hpp"
+#include "legsync/io/timeseries_csv.hpp"
+#include "legsync/io/timeseries_npy.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/simulate.hpp"
 
@@ -86,6 +90,29 @@ void closed_loop_observe(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(closed_loop_observe);
+
+/// Writing the paper run's 15001 rows (its own dopri5 run) into a new file, as `legsync run` does
+/// (it removes an earlier run's results first; the removal is not timed): timeseries.csv
+/// (shortest round-trip decimals) and timeseries.npy (the doubles).
+using TimeseriesWriter = void (*)(const std::filesystem::path&, const std::vector<OutputRow>&);
+void timeseries_write(benchmark::State& state, TimeseriesWriter write, const char* file_name) {
+  static const SimulationResult run = simulate(paper_scenario());
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("legsync-bench-" + std::to_string(::getpid()) + "-" + file_name);
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove(file);
+    state.ResumeTiming();
+    write(file, run.rows);
+  }
+  state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(file));
+  state.counters["rows"] = static_cast<double>(run.rows.size());
+  std::filesystem::remove(file);
+}
+BENCHMARK_CAPTURE(timeseries_write, csv, write_timeseries_csv, "timeseries.csv")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(timeseries_write, npy, write_timeseries_npy, "timeseries.npy")
+    ->Unit(benchmark::kMillisecond);
 
 /// A bench scenario (bench_scenarios()) and its checked path, loaded once.
 struct ScenarioFixture {

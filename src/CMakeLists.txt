@@ -48,6 +48,8 @@ add_library(legsync
   io/paper_scenario.cpp
   io/atomic_file.cpp
   io/timeseries_csv.cpp
+  io/timeseries_npy.cpp
+  io/timeseries_rows.cpp
   io/gait_csv.cpp
   io/csv_table.cpp
   io/summary_json.cpp

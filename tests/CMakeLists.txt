@@ -49,7 +49,8 @@ legsync_test(sync_tests sync/period_estimator_test.cpp sync/delay_line_test.cpp 
 target_compile_definitions(sync_tests PRIVATE LEGSYNC_GAIT_DATA="${PROJECT_SOURCE_DIR}/data/gait")
 legsync_allocation_test(sync_allocation_tests sync/sync_allocation_test.cpp)
 legsync_test(metrics_tests metrics/sync_metrics_test.cpp metrics/gait_metrics_test.cpp)
-legsync_test(io_tests io/scenario_reader_test.cpp io/timeseries_csv_test.cpp io/summary_json_test.cpp)
+legsync_test(io_tests io/scenario_reader_test.cpp io/timeseries_csv_test.cpp io/timeseries_npy_test.cpp
+              io/summary_json_test.cpp)
 target_link_libraries(io_tests PRIVATE nlohmann_json::nlohmann_json)
 legsync_test(sweep_tests sweep/sweep_spec_test.cpp sweep/run_sweep_test.cpp)
 if(LEGSYNC_BUILD_APPS)

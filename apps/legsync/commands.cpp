@@ -17,6 +17,7 @@
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/summary_json.hpp"
 #include "legsync/io/timeseries_csv.hpp"
+#include "legsync/io/timeseries_npy.hpp"
 #include "legsync/metrics/gait_metrics.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/plot/figures.hpp"
@@ -32,9 +33,10 @@ namespace fs = std::filesystem;
 
 /// The files a run writes; removed before a new run so a failed one leaves none behind
 /// that could pass for its results.
-constexpr const char* kResultFiles[] = {
-    "timeseries.csv", "summary.json", "figure3_legs.png", "figure4_joints.png", "figure5_torques.png",
-    "gait.csv",       "events.csv",   "gait_joints.png",  "gait_cycle.png",     "gait_sync.png"};
+constexpr const char* kResultFiles[] = {"timeseries.csv",   "timeseries.npy",     "summary.json",
+                                        "figure3_legs.png", "figure4_joints.png", "figure5_torques.png",
+                                        "gait.csv",         "events.csv",         "gait_joints.png",
+                                        "gait_cycle.png",   "gait_sync.png"};
 
 Scenario load(const std::string& file) { return file.empty() ? paper_scenario() : read_scenario_file(file); }
 
@@ -118,7 +120,9 @@ int run_command(const RunOptions& options) {
     const RunMetrics metrics = compute_metrics(result.rows, scenario.sync_tolerance);
 
     // summary.json last: its presence says the run is complete.
-    write_timeseries_csv(out / "timeseries.csv", result.rows);
+    const bool write_csv = options.timeseries != "npy", write_npy = options.timeseries != "csv";
+    if (write_csv) write_timeseries_csv(out / "timeseries.csv", result.rows);
+    if (write_npy) write_timeseries_npy(out / "timeseries.npy", result.rows);
     if (!result.gait.empty()) write_gait_csv(out / "gait.csv", result);
     if (scenario.sampled) write_events_csv(out / "events.csv", result);
     std::vector<fs::path> figures;
@@ -145,7 +149,10 @@ int run_command(const RunOptions& options) {
         std::cout << result.statistics.jacobian_evaluations << " jacobians, ";
       }
       std::cout << std::setprecision(3) << result.wall_time_s << " s wall time\n";
-      std::cout << "  wrote " << (out / "timeseries.csv").string() << ", " << (out / "summary.json").string();
+      std::cout << "  wrote ";
+      if (write_csv) std::cout << (out / "timeseries.csv").string() << ", ";
+      if (write_npy) std::cout << (out / "timeseries.npy").string() << ", ";
+      std::cout << (out / "summary.json").string();
       if (!result.gait.empty()) std::cout << ", gait.csv";
       if (scenario.sampled) std::cout << ", events.csv (" << result.events.size() << " events)";
       for (const fs::path& f : figures) std::cout << ", " << f.filename().string();

@@ -18,6 +18,7 @@ struct RunOptions {
   bool quiet = false;
   std::optional<std::string> integrator;             ///< override of simulation.integrator
   std::optional<double> rtol, atol, max_step, step;  ///< overrides of [simulation]
+  std::string timeseries = "csv";                    ///< "csv", "npy" or "both": which time series files
 };
 int run_command(const RunOptions& options);
 

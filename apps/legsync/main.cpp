@@ -33,6 +33,13 @@ int main(int argc, char** argv) {
   run_app->add_option("--atol", run.atol, "Override simulation.atol (adaptive integrators)");
   run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (adaptive integrators)");
   run_app->add_option("--step", run.step, "Override simulation.step, s (rk4)");
+  run_app
+      ->add_option("--timeseries", run.timeseries,
+                   "Which time series to write: csv (timeseries.csv, the contract's file), npy "
+                   "(timeseries.npy, the same rows as a NumPy record array: numpy.load(file)[\"qs1\"]; "
+                   "a quarter of the time) or both")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"csv", "npy", "both"}));
 
   CheckOptions check;
   CLI::App* check_app = app.add_subcommand(

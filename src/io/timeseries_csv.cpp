@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cmath>
 #include <memory>
-#include <sstream>
 #include <string_view>
 
 #include "legsync/io/atomic_file.hpp"
+#include "timeseries_rows.hpp"
 
 namespace legsync {
 namespace {
@@ -32,9 +31,7 @@ constexpr std::size_t kMaxLineChars = kTimeseriesColumns.size() * kMaxNumberChar
 char* format_row(const OutputRow& row, char* out) noexcept {
   const auto values = row_values(row);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    // +0.0 for -0.0: the same value, and a cleaner file.
-    const double value = values[i] == 0.0 ? 0.0 : values[i];
-    out = std::to_chars(out, out + kMaxNumberChars, value).ptr;
+    out = std::to_chars(out, out + kMaxNumberChars, io_detail::clean_zero(values[i])).ptr;
     *out++ = i + 1 < values.size() ? ',' : '\n';
   }
   return out;
@@ -46,27 +43,10 @@ char* format_row(const OutputRow& row, char* out) noexcept {
 /// more than the formatting itself), and writing the text from memory that is hot does not.
 constexpr std::size_t kChunkChars = 256 * 1024;
 
-/// Refuses a non-finite number before anything is formatted or written: a result file never
-/// holds one (to_chars would write "nan" or "inf", which other tools read as they please).
-void check_finite(const std::vector<OutputRow>& rows) {
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const auto values = row_values(rows[i]);
-    for (std::size_t c = 0; c < values.size(); ++c) {
-      if (std::isfinite(values[c])) continue;
-      std::ostringstream message;
-      message.precision(17);
-      message << "timeseries.csv: column " << kTimeseriesColumns[c] << ", row " << i + 1 << " (line " << i + 2
-              << " of the file, t = " << rows[i].t << " s): the value is " << values[c]
-              << "; a result file never holds a non-finite number";
-      throw OutputError(message.str());
-    }
-  }
-}
-
 }  // namespace
 
 std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
-  check_finite(rows);
+  io_detail::check_rows_finite(rows, "timeseries.csv", true);
   std::string text = header_line();
   // About 20 characters per number: reserve once, so the formatting never reallocates.
   text.reserve(text.size() + rows.size() * kTimeseriesColumns.size() * 21);
@@ -78,7 +58,8 @@ std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
 void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows) {
   // One thread: on two cores shared with other work, a second formatting thread bought less
   // than the fresh memory it needed cost (docs/performance.md, "The CSV").
-  check_finite(rows);  // before the file is opened: nothing is left behind
+  io_detail::check_rows_finite(rows, "timeseries.csv",
+                               true);  // before the file is opened: nothing is left behind
   AtomicFileWriter file(path);
   file.write(header_line());
   const std::unique_ptr<char[]> chunk(new char[kChunkChars]);

@@ -64,6 +64,15 @@ TEST(BenchCommand, PrintsEveryMethodOnEveryScenario) {
     EXPECT_TRUE(baseline) << scenario;
     EXPECT_TRUE(tight) << scenario;
   }
+  // The time series files' lines, once per scenario (paper, paper-antiphase, walking).
+  for (const char* file : {"\n  timeseries.csv ", "\n  timeseries.npy "}) {
+    std::size_t count = 0;
+    for (std::size_t at = out.output.find(file); at != std::string::npos;
+         at = out.output.find(file, at + 1)) {
+      ++count;
+    }
+    EXPECT_EQ(count, 3u) << file << "\n" << out.output;
+  }
 }
 
 TEST(BenchCommand, RefusesBadOptions) {

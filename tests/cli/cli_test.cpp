@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,7 +41,7 @@ constexpr const char* kTimeseriesHeader =
 /// The files a run writes (the figures are figure*.png).
 bool is_result_file(const fs::path& file) {
   const std::string name = file.filename().string();
-  return name == "timeseries.csv" || name == "summary.json" ||
+  return name == "timeseries.csv" || name == "timeseries.npy" || name == "summary.json" ||
          (name.starts_with("figure") && file.extension() == ".png");
 }
 
@@ -134,7 +135,7 @@ TEST_F(CliTest, RunHelpListsItsOptions) {
   const CliResult r = legsync("run --help");
   EXPECT_EQ(r.status, kExitSuccess) << r.output;
   for (const char* option :
-       {"--out", "--no-figures", "--rtol", "--atol", "--max-step", "--step", "--quiet"}) {
+       {"--out", "--no-figures", "--rtol", "--atol", "--max-step", "--step", "--quiet", "--timeseries"}) {
     EXPECT_CONTAINS(r.output, option);
   }
 }
@@ -316,6 +317,12 @@ TEST_F(CliTest, BadOptionValuesAreBadInputNamingTheKey) {
     EXPECT_EQ(r.status, kExitBadInput) << r.output;
     EXPECT_CONTAINS(r.output, "simulation.step");
   }
+  {
+    const CliResult r = legsync(run + "--timeseries parquet");
+    EXPECT_EQ(r.status, kExitBadInput) << r.output;
+    EXPECT_CONTAINS(r.output, "--timeseries");
+    EXPECT_CONTAINS(r.output, "parquet");
+  }
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -395,6 +402,36 @@ TEST_F(CliTest, RunWritesTheTimeseriesAndTheSummary) {
   EXPECT_EQ(summary["max_abs_tau_s"][0].get<double>(), 1218.36);
 
   EXPECT_TRUE(results_in(out).size() == 2u) << join(results_in(out));  // --no-figures
+}
+
+TEST_F(CliTest, TimeseriesOptionChoosesTheFilesAndRemovesTheOtherOnesOldCopy) {
+  const fs::path out = dir_ / "out";
+  const std::string run = "run --no-figures " + quote(scenario(paper_with_duration("0.2"))) + " --out " +
+                          quote(out) + " --timeseries ";
+  // both: the same rows, the .npy holding the CSV's numbers (tests/io and tests/python check
+  // every value; here the row count and the first row's q_m(0)).
+  CliResult r = legsync(run + "both");
+  ASSERT_EQ(r.status, kExitSuccess) << r.output;
+  EXPECT_CONTAINS(r.output, "timeseries.npy");
+  const std::string npy = read_text(out / "timeseries.npy");
+  const std::size_t header =
+      10 + static_cast<unsigned char>(npy[8]) + 256u * static_cast<unsigned char>(npy[9]);
+  ASSERT_EQ(npy.size(), header + 201 * 27 * sizeof(double));
+  double qm1 = 0.0;
+  std::memcpy(&qm1, npy.data() + header + 3 * sizeof(double), sizeof qm1);
+  EXPECT_EQ(qm1, -std::numbers::pi / 2);
+  EXPECT_EQ(results_in(out).size(), 3u) << join(results_in(out));
+  // npy: the CSV of the run before is removed, not left to pass for this run's.
+  r = legsync(run + "npy");
+  ASSERT_EQ(r.status, kExitSuccess) << r.output;
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(out / "timeseries.npy"));
+  EXPECT_EQ(read_text(out / "timeseries.npy"), npy) << "the same scenario gives the same file";
+  // csv (the default): and the other way round.
+  r = legsync("run --no-figures " + quote(scenario(paper_with_duration("0.2"))) + " --out " + quote(out));
+  ASSERT_EQ(r.status, kExitSuccess) << r.output;
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out / "timeseries.npy"));
 }
 
 TEST_F(CliTest, LastRowIsAtTheDurationEvenWhenOutputDtDoesNotDivideIt) {

@@ -131,6 +131,28 @@ def test_equals_the_command_lines_results(tmp_path):
 
 
 @pytest.mark.skipif(not CLI, reason="LEGSYNC_CLI is not set")
+def test_numpy_reads_the_command_lines_npy_as_its_csv(tmp_path):
+    # numpy's own reader of its format (numpy.lib.format), against the CSV of the same run.
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(short_paper("0.5"))
+    out = tmp_path / "out"
+    subprocess.run([CLI, "run", "-q", "--no-figures", str(scenario), "--out", str(out),
+                    "--timeseries", "both"], check=True)
+    array = np.load(out / "timeseries.npy", allow_pickle=False)
+    assert array.shape == (501,)
+    assert list(array.dtype.names) == COLUMNS
+    assert all(array.dtype[name] == np.dtype(np.float64) for name in COLUMNS)
+    with open(out / "timeseries.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    table = np.array(rows[1:], dtype=np.float64)
+    for k, name in enumerate(COLUMNS):
+        np.testing.assert_array_equal(array[name], table[:, k], err_msg=name)
+    # And the module's own columns, which are the run's rows.
+    result = legsync.run(scenario)
+    np.testing.assert_array_equal(result["columns"]["qs1"], array["qs1"])
+
+
+@pytest.mark.skipif(not CLI, reason="LEGSYNC_CLI is not set")
 def test_recorded_walking_has_the_command_lines_gait_columns(tmp_path):
     # scenarios/walking.toml names its recording relative to itself: read from its folder.
     scenario = SOURCE / "scenarios" / "walking.toml"
