@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       ->add_option("--timeseries", run.timeseries,
                    "Which time series to write: csv (timeseries.csv, the contract's file), npy "
                    "(timeseries.npy, the same rows as a NumPy record array: numpy.load(file)[\"qs1\"]; "
-                   "a quarter of the time) or both")
+                   "written in about a twentieth of the CSV's time) or both")
       ->capture_default_str()
       ->check(CLI::IsMember({"csv", "npy", "both"}));
 

@@ -224,6 +224,46 @@ void append_utf8(std::string& out, char32_t c) {
   out += static_cast<char>(0x80 | (c & 0x3F));
 }
 
+/// In a document that needs stand-ins, an escape `\UXXXXXXXX` naming one would come back as
+/// the original character too: refused, with its line and column. A backslash counts when an
+/// odd number of them stand before the U (`\\U000F0000` is a backslash, then text); so does
+/// one in a literal string or a comment, where TOML has no escapes: in such a document, with
+/// such text, a clear refusal rather than a wrong value.
+void refuse_escaped_stand_ins(std::string_view text, std::string_view source) {
+  std::size_t line = 1, line_start = 0, backslashes = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+    if (c == 'U' && backslashes % 2 == 1 && i + 8 < text.size()) {
+      char32_t value = 0;
+      bool hex = true;
+      for (std::size_t k = 1; k <= 8 && hex; ++k) {
+        const char h = text[i + k];
+        const int digit = h >= '0' && h <= '9'   ? h - '0'
+                          : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                          : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                                 : -1;
+        hex = digit >= 0;
+        value = value * 16 + static_cast<char32_t>(digit);
+      }
+      if (hex && original_of(value)) {
+        char message[160];
+        std::snprintf(message, sizeof message,
+                      ":%zu:%zu: not valid TOML: the escape \\U%08X names U+%05X, a private-use character "
+                      "that legsync reserves (U+%05X..U+%05X): not accepted",
+                      line, i - line_start, static_cast<unsigned>(value), static_cast<unsigned>(value),
+                      static_cast<unsigned>(kStandInBase),
+                      static_cast<unsigned>(kStandInBase + kStandInCount - 1));
+        throw TomlSyntaxError(std::string(source) + message);
+      }
+    }
+    backslashes = c == '\\' ? backslashes + 1 : 0;
+  }
+}
+
 /// `text` with every character of kUndefinedRanges replaced by its stand-in; nullopt when it
 /// has none (the common case: the text is parsed as it is). A stand-in in the text itself
 /// would come back as another character, so it is refused, with its line and column.
@@ -256,7 +296,10 @@ std::optional<std::string> with_stand_ins(std::string_view text, std::string_vie
     }
     i += length - 1;
   }
-  if (out) out->append(text.substr(copied));
+  if (out) {
+    out->append(text.substr(copied));
+    refuse_escaped_stand_ins(text, source);
+  }
   return out;
 }
 

@@ -839,6 +839,28 @@ TEST(ScenarioSyntaxTest, CharactersOfEveryUndefinedRangeComeBackInStringsKeysAnd
     EXPECT_TRUE(Contains(error.what(), "U+F0000, a private-use character that legsync reserves"))
         << error.what();
   }
+  // Their escapes: in a document that needs stand-ins, "\U000F0000" would come back as U+00A1,
+  // so it is refused, naming the escape and its place; an escaped backslash before U is text.
+  // Without a character that needs one, the escape is the character it names.
+  TomlText escaped = paper_text();
+  escaped.set("", "name", "\"" + every + "\\U000f0000\"");
+  try {
+    (void)parse_scenario(escaped.str(), "u.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_TRUE(Contains(error.what(), "the escape \\U000F0000 names U+F0000")) << error.what();
+    const std::string escaped_text = escaped.str();
+    const std::size_t at = escaped_text.find("\\U000f0000");
+    const auto line =
+        std::count(escaped_text.begin(), escaped_text.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1;
+    const std::size_t column = at - escaped_text.rfind('\n', at);
+    EXPECT_TRUE(Contains(error.what(), "u.toml:" + std::to_string(line) + ":" + std::to_string(column) + ":"))
+        << error.what();
+  }
+  escaped.set("", "name", "\"" + every + "\\\\U000F0000\"");
+  EXPECT_EQ(parse_scenario(escaped.str()).name, every + "\\U000F0000");
+  escaped.set("", "name", "\"\\U000F0BCA and \\U000F0BCB\"");
+  EXPECT_EQ(parse_scenario(escaped.str()).name, "\xf3\xb0\xaf\x8a and \xf3\xb0\xaf\x8b");
   // A later fuzzer's input, which the guard alone let through: a key whose quoted part is a
   // space, then U+00CE. Refused by toml++ now, with the character as written.
   try {
