@@ -49,6 +49,7 @@ add_library(legsync
   io/atomic_file.cpp
   io/timeseries_csv.cpp
   io/timeseries_npy.cpp
+  io/timeseries_files.cpp
   io/timeseries_rows.cpp
   io/gait_csv.cpp
   io/csv_table.cpp

@@ -16,8 +16,7 @@
 #include "legsync/io/gait_csv.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/summary_json.hpp"
-#include "legsync/io/timeseries_csv.hpp"
-#include "legsync/io/timeseries_npy.hpp"
+#include "legsync/io/timeseries_files.hpp"
 #include "legsync/metrics/gait_metrics.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/plot/figures.hpp"
@@ -120,9 +119,7 @@ int run_command(const RunOptions& options) {
     const RunMetrics metrics = compute_metrics(result.rows, scenario.sync_tolerance);
 
     // summary.json last: its presence says the run is complete.
-    const bool write_csv = options.timeseries != "npy", write_npy = options.timeseries != "csv";
-    if (write_csv) write_timeseries_csv(out / "timeseries.csv", result.rows);
-    if (write_npy) write_timeseries_npy(out / "timeseries.npy", result.rows);
+    write_timeseries_files(out, result.rows, options.timeseries);
     if (!result.gait.empty()) write_gait_csv(out / "gait.csv", result);
     if (scenario.sampled) write_events_csv(out / "events.csv", result);
     std::vector<fs::path> figures;
@@ -150,8 +147,9 @@ int run_command(const RunOptions& options) {
       }
       std::cout << std::setprecision(3) << result.wall_time_s << " s wall time\n";
       std::cout << "  wrote ";
-      if (write_csv) std::cout << (out / "timeseries.csv").string() << ", ";
-      if (write_npy) std::cout << (out / "timeseries.npy").string() << ", ";
+      for (const std::string_view file : timeseries_files(options.timeseries)) {
+        std::cout << (out / file).string() << ", ";
+      }
       std::cout << (out / "summary.json").string();
       if (!result.gait.empty()) std::cout << ", gait.csv";
       if (scenario.sampled) std::cout << ", events.csv (" << result.events.size() << " events)";

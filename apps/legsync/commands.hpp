@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "legsync/io/timeseries_files.hpp"
+
 namespace legsync::cli {
 
 inline constexpr int kExitSuccess = 0;
@@ -16,9 +18,9 @@ struct RunOptions {
   std::string out = "out/run";  ///< output folder
   bool figures = true;
   bool quiet = false;
-  std::optional<std::string> integrator;             ///< override of simulation.integrator
-  std::optional<double> rtol, atol, max_step, step;  ///< overrides of [simulation]
-  std::string timeseries = "csv";                    ///< "csv", "npy" or "both": which time series files
+  std::optional<std::string> integrator;                ///< override of simulation.integrator
+  std::optional<double> rtol, atol, max_step, step;     ///< overrides of [simulation]
+  TimeseriesFormat timeseries = TimeseriesFormat::csv;  ///< which time series files
 };
 int run_command(const RunOptions& options);
 

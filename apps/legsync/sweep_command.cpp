@@ -146,8 +146,19 @@ CLI::App* add_sweep_subcommand(CLI::App& app, SweepCommandOptions& options) {
   sweep->add_option("--threads", options.threads, "Worker threads per process; 0: every core it may use")
       ->capture_default_str()
       ->check(CLI::Range(0, 4096));
-  sweep->add_flag("--keep-cases", options.keep_cases,
-                  "Also write each case's timeseries.csv and summary.json into cases/<index>/");
+  CLI::Option* keep = sweep->add_flag("--keep-cases", options.keep_cases,
+                                      "Also write each case's timeseries.csv (or --timeseries) and "
+                                      "summary.json into cases/<index>/");
+  sweep
+      ->add_option_function<std::string>(
+          "--timeseries",
+          [&options](const std::string& name) {
+            options.case_timeseries = *timeseries_format_from_string(name);
+          },
+          "With --keep-cases, which time series each case keeps: csv (timeseries.csv), npy "
+          "(timeseries.npy, as `legsync run --timeseries npy`) or both; default csv")
+      ->check(CLI::IsMember({"csv", "npy", "both"}))
+      ->needs(keep);
   sweep->add_flag("--restart", options.restart,
                   "Discard the folder's results (also another spec's) and run every case again");
   sweep->add_flag(
@@ -203,6 +214,7 @@ int sweep_command(const SweepCommandOptions& options, int& argc, char**& argv) {
   sweep_options.out = options.out;
   sweep_options.threads = options.threads;
   sweep_options.keep_case_files = options.keep_cases;
+  sweep_options.case_timeseries = options.case_timeseries;
   sweep_options.restart = options.restart;
   sweep_options.progress = [&progress](const SweepProgress& p) { progress(p); };
   sweep_options.communicator = mpi.get();

@@ -6,15 +6,18 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "legsync/io/timeseries_files.hpp"
+
 namespace legsync::cli {
 
 struct SweepCommandOptions {
   std::string spec;               ///< the sweep spec file (TOML)
   std::string out = "out/sweep";  ///< the sweep folder
   int threads = 0;                ///< worker threads per process; 0: every core it may use
-  bool keep_cases = false;        ///< also each case's timeseries.csv and summary.json
-  bool restart = false;           ///< discard the folder's results first
-  bool figures = true;            ///< the heat map or histogram
+  bool keep_cases = false;        ///< also each case's time series and summary.json
+  TimeseriesFormat case_timeseries = TimeseriesFormat::csv;  ///< the kept cases' time series files
+  bool restart = false;                                      ///< discard the folder's results first
+  bool figures = true;                                       ///< the heat map or histogram
   bool quiet = false;
 };
 

@@ -16,7 +16,7 @@
 
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/summary_json.hpp"
-#include "legsync/io/timeseries_csv.hpp"
+#include "legsync/io/timeseries_files.hpp"
 #include "sweep/sweep_detail.hpp"
 
 namespace legsync {
@@ -27,7 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kStateFormat = "legsync sweep 1";
 constexpr const char* kCaseSummaryFile = "summary.json";
-constexpr const char* kCaseTimeseriesFile = "timeseries.csv";
 
 /// One process, every case.
 class SingleProcess final : public SweepCommunicator {
@@ -144,16 +143,19 @@ void prepare_folder(const SweepSpec& spec, const fs::path& out, bool restart, st
 
 /// An earlier run's result of this case, when it is valid and complete.
 std::optional<CaseResult> earlier_result(const SweepSpec& spec, const SweepCase& sweep_case,
-                                         const fs::path& out, bool keep_case_files) {
+                                         const fs::path& out, const SweepOptions& options) {
   const fs::path folder = case_folder(out, sweep_case.index);
   std::error_code error;
   if (!fs::exists(folder / kCaseResultFile, error)) return std::nullopt;
   try {
     CaseResult result = parse_case_result(read_file(folder / kCaseResultFile), spec.hash);
     if (result.index != sweep_case.index || result.values != sweep_case.values) return std::nullopt;
-    if (keep_case_files && result.status == CaseStatus::ok &&
-        !(fs::exists(folder / kCaseSummaryFile, error) && fs::exists(folder / kCaseTimeseriesFile, error))) {
-      return std::nullopt;
+    if (options.keep_case_files && result.status == CaseStatus::ok) {
+      // The files this run keeps, in the format it asks for (an earlier run's may differ).
+      if (!fs::exists(folder / kCaseSummaryFile, error)) return std::nullopt;
+      for (const std::string_view file : timeseries_files(options.case_timeseries)) {
+        if (!fs::exists(folder / file, error)) return std::nullopt;
+      }
     }
     result.resumed = true;
     return result;
@@ -163,7 +165,9 @@ std::optional<CaseResult> earlier_result(const SweepSpec& spec, const SweepCase&
 }
 
 /// Runs one case and writes its files, result.json last (its presence says the case is done).
-CaseResult run_and_write(const SweepSpec& spec, const SweepCase& sweep_case, const fs::path& out, bool keep) {
+CaseResult run_and_write(const SweepSpec& spec, const SweepCase& sweep_case, const fs::path& out,
+                         const SweepOptions& options) {
+  const bool keep = options.keep_case_files;
   sweep_detail::CaseRun run;
   try {
     run = sweep_detail::run_case_keeping(spec, sweep_case, keep);
@@ -173,8 +177,13 @@ CaseResult run_and_write(const SweepSpec& spec, const SweepCase& sweep_case, con
   const fs::path folder = case_folder(out, sweep_case.index);
   create_folder(folder);
   remove_temporaries(folder);
+  // An earlier run's kept files of this case go first (its time series in another format,
+  // say): the folder then holds this run's files only.
+  std::error_code ignored;
+  fs::remove(folder / kCaseSummaryFile, ignored);
+  for (const std::string_view file : kTimeseriesFileNames) fs::remove(folder / file, ignored);
   if (keep && run.simulation) {
-    write_timeseries_csv(folder / kCaseTimeseriesFile, run.simulation->rows);
+    write_timeseries_files(folder, run.simulation->rows, options.case_timeseries);
     write_summary_json(folder / kCaseSummaryFile, *run.scenario, *run.simulation, *run.result.metrics);
   }
   write_file_atomically(folder / kCaseResultFile, format_case_result(run.result, spec.hash) + "\n");
@@ -323,7 +332,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   try {
     for (std::size_t k = 0; k < mine.size(); ++k) {
       if (options.restart && rank != 0) remove_or_throw(case_folder(out, mine[k]), true);
-      local[k] = earlier_result(spec, cases[mine[k]], out, options.keep_case_files);
+      local[k] = earlier_result(spec, cases[mine[k]], out, options);
       if (!local[k]) pending.push_back(k);
     }
   } catch (...) {
@@ -362,7 +371,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& options) {
         if (position >= pending.size()) break;
         const std::size_t k = pending[position];
         try {
-          CaseResult result = run_and_write(spec, cases[mine[k]], out, options.keep_case_files);
+          CaseResult result = run_and_write(spec, cases[mine[k]], out, options);
           const std::lock_guard lock(mutex);
           failed += result.status == CaseStatus::ok ? 0 : 1;
           local[k] = std::move(result);

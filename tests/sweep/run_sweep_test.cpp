@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <barrier>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 #include <thread>
 
@@ -69,12 +70,13 @@ class RunSweepTest : public SweepFolderTest {
     return parse_sweep_spec(text, dir_ / "spec.toml");
   }
   SweepSummary sweep(const SweepSpec& s, const std::string& folder, int threads, bool restart = false,
-                     bool keep = false) {
+                     bool keep = false, TimeseriesFormat timeseries = TimeseriesFormat::csv) {
     SweepOptions options;
     options.out = dir_ / folder;
     options.threads = threads;
     options.restart = restart;
     options.keep_case_files = keep;
+    options.case_timeseries = timeseries;
     return run_sweep(s, options);
   }
   std::string table(const std::string& folder) { return read_text(dir_ / folder / kSweepTableFile); }
@@ -226,6 +228,39 @@ TEST_F(RunSweepTest, KeptCaseFilesHoldTheCasesRun) {
   EXPECT_EQ(again.skipped, 4u);
   EXPECT_TRUE(fs::exists(case2 / "summary.json"));
   EXPECT_EQ(summary.skipped, 0u);
+}
+
+TEST_F(RunSweepTest, KeptCasesHoldTheTimeseriesFormatAskedForAndAnotherFormatRunsThemAgain) {
+  const SweepSpec s = spec(kBoundaryLayerSpec);
+  const fs::path case2 = dir_ / "out" / "cases" / "2";
+  const SweepSummary csv = sweep(s, "out", 2, false, true, TimeseriesFormat::csv);
+  ASSERT_TRUE(csv.complete);
+  const std::string csv_text = read_text(case2 / "timeseries.csv");
+  // npy: a kept case without timeseries.npy is not finished for this sweep, so every case runs
+  // again, and its folder then holds the .npy and no CSV of the run before.
+  const SweepSummary npy = sweep(s, "out", 2, false, true, TimeseriesFormat::npy);
+  EXPECT_EQ(npy.skipped, 0u);
+  EXPECT_FALSE(fs::exists(case2 / "timeseries.csv"));
+  ASSERT_TRUE(fs::exists(case2 / "timeseries.npy"));
+  // 201 records of 27 doubles after the header, the same rows as the CSV.
+  const std::string npy_bytes = read_text(case2 / "timeseries.npy");
+  const std::size_t header =
+      10 + static_cast<unsigned char>(npy_bytes[8]) + 256u * static_cast<unsigned char>(npy_bytes[9]);
+  ASSERT_EQ(npy_bytes.size(), header + 201 * 27 * sizeof(double));
+  const std::string last_line = csv_text.substr(csv_text.rfind('\n', csv_text.size() - 2) + 1);
+  double last_t = 0.0;
+  std::memcpy(&last_t, npy_bytes.data() + header + 200 * 27 * sizeof(double), sizeof last_t);
+  EXPECT_EQ(last_t, std::stod(last_line.substr(0, last_line.find(','))));
+  EXPECT_EQ(last_t, 2.0);
+  // The same format again: every case is finished.
+  EXPECT_EQ(sweep(s, "out", 2, false, true, TimeseriesFormat::npy).skipped, 5u);
+  // both: the CSV is missing, so they run again and keep both files.
+  EXPECT_EQ(sweep(s, "out", 2, false, true, TimeseriesFormat::both).skipped, 0u);
+  EXPECT_EQ(read_text(case2 / "timeseries.csv"), csv_text);
+  EXPECT_EQ(read_text(case2 / "timeseries.npy"), npy_bytes);
+  (void)sweep(s, "plain", 1);
+  EXPECT_EQ(without_column(table("out"), "wall_time_s"), without_column(table("plain"), "wall_time_s"))
+      << "the table does not depend on the files kept";
 }
 
 TEST_F(RunSweepTest, ACaseResultReadsBackBitForBit) {

@@ -117,6 +117,23 @@ TEST_F(SweepCliTest, ABadSpecIsRefusedNamingItsKeyBeforeAnyCaseRuns) {
   EXPECT_CONTAINS(missing.output, "cannot read the sweep spec");
 }
 
+TEST_F(SweepCliTest, KeptCasesTakeTheTimeseriesOptionWhichNeedsKeepCases) {
+  const fs::path s = spec("spec.toml", kGridSpec);
+  const std::string out = " --out " + quote(dir_ / "out") + " --no-figures";
+  const auto alone = legsync("sweep " + quote(s) + out + " --timeseries npy");
+  EXPECT_EQ(alone.status, 2) << alone.output;
+  EXPECT_CONTAINS(alone.output, "--timeseries requires --keep-cases");
+  const auto bad = legsync("sweep " + quote(s) + out + " --keep-cases --timeseries parquet");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_CONTAINS(bad.output, "parquet");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  const auto kept = legsync("sweep " + quote(s) + out + " --keep-cases --timeseries both");
+  ASSERT_EQ(kept.status, 0) << kept.output;
+  // Case 0 is ok (kGridSpec's valid masses come first), with both files.
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "cases" / "0" / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "cases" / "0" / "timeseries.npy"));
+}
+
 TEST_F(SweepCliTest, AFolderOfAnotherSpecIsRefusedUnlessRestarted) {
   const fs::path s = spec("spec.toml", kGridSpec);
   const std::string out = " --out " + quote(dir_ / "out") + " --no-figures";

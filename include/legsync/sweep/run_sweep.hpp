@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "legsync/io/timeseries_files.hpp"
 #include "legsync/sweep/case_result.hpp"
 #include "legsync/sweep/sweep_cases.hpp"
 #include "legsync/sweep/sweep_spec.hpp"
@@ -67,8 +68,10 @@ struct SweepOptions {
   /// Worker threads of this process; 0: one per core this process may run on
   /// (sched_getaffinity, so an MPI rank bound to one core takes one).
   int threads = 0;
-  /// Also write each ok case's timeseries.csv and summary.json into cases/<index>/.
+  /// Also write each ok case's time series and summary.json into cases/<index>/.
   bool keep_case_files = false;
+  /// Which time series files a kept case has: timeseries.csv, timeseries.npy or both.
+  TimeseriesFormat case_timeseries = TimeseriesFormat::csv;
   /// Discard the folder's results (of any spec) and run every case again.
   bool restart = false;
   /// Called on the thread that called run_sweep, about every progress_interval_s and once at
@@ -104,7 +107,8 @@ struct SweepSummary {
 ///     which removes them. It removes any old sweep.csv and figures (a killed sweep leaves none
 ///     that could pass for complete) and writes sweep_state.json, spec.toml and base.toml.
 ///  2. each case of this rank with a valid cases/<index>/result.json (same hash, same values;
-///     with keep_case_files, an ok case's summary.json too) is skipped and reported as such;
+///     with keep_case_files, an ok case's summary.json and case_timeseries's files too) is
+///     skipped and reported as such;
 ///  3. the others run on a pool of worker threads (a shared queue of case indices); each
 ///     result is written to cases/<index>/result.json atomically as it completes;
 ///  4. the results are gathered to rank 0, which writes sweep.csv (format_sweep_table)
