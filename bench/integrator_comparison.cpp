@@ -59,6 +59,9 @@ RunFunction legsync_integrator(IntegratorKind kind) {
 
 namespace {
 
+/// The tolerance set of the scenario's own rtol and atol (default_tolerance_sets).
+constexpr std::string_view kScenarioToleranceSet = "scenario";
+
 /// RK4's steps, s. The paper scenario's fastest closed-loop eigenvalue is -5920 1/s (`legsync
 /// check --along-run`), and RK4's stability interval on the negative real axis gives
 /// 2.785 / |lambda| = 4.7e-4 s. Measured on
@@ -67,8 +70,6 @@ namespace {
 /// chattering limit cycle inside the boundary layer instead of diverging (the saturation bounds
 /// the torque) and the error jumps to 3e-4 rad and 1.6e-2 rad/s (docs/performance.md).
 /// 4e-4 s is the cheapest round step inside the limit, 1e-4 s an accurate one.
-/// The tolerance set of the scenario's own rtol and atol (default_tolerance_sets).
-constexpr std::string_view kScenarioToleranceSet = "scenario";
 constexpr double kRk4StepNearLimit = 4e-4;
 constexpr double kRk4StepAccurate = 1e-4;
 

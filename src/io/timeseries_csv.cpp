@@ -58,8 +58,8 @@ std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
 void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows) {
   // One thread: on two cores shared with other work, a second formatting thread bought less
   // than the fresh memory it needed cost (docs/performance.md, "The CSV").
-  io_detail::check_rows_finite(rows, "timeseries.csv",
-                               true);  // before the file is opened: nothing is left behind
+  // Before the file is opened: nothing is left behind.
+  io_detail::check_rows_finite(rows, "timeseries.csv", true);
   AtomicFileWriter file(path);
   file.write(header_line());
   const std::unique_ptr<char[]> chunk(new char[kChunkChars]);

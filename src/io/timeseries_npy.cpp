@@ -1,7 +1,6 @@
 #include "legsync/io/timeseries_npy.hpp"
 
 #include <bit>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>

@@ -216,5 +216,17 @@ TEST_F(RunFailureTest, FullDiskFailsClearlyAndLeavesNoResult) {
   EXPECT_TRUE(fs::exists(dir_ / "out" / "summary.json"));
 }
 
+TEST_F(RunFailureTest, FullDiskWritingTheNpyFailsClearlyAndLeavesNoResult) {
+  // 1001 records of 216 bytes: about 216 kB of timeseries.npy; files may hold 64 kB.
+  const fs::path file = scenario(paper_with_duration("1.0"));
+  const CliResult r = legsync_with_file_size_limit(
+      {"run", "--no-figures", "--timeseries", "npy", file.string(), "--out", (dir_ / "out").string()},
+      64 * 1024);
+  EXPECT_EQ(r.status, kExitRunFailed) << r.output;
+  EXPECT_CONTAINS(r.output, "cannot write the results");
+  EXPECT_CONTAINS(r.output, (dir_ / "out" / "timeseries.npy").string() + ": File too large");
+  expect_nothing_left();
+}
+
 }  // namespace
 }  // namespace legsync
