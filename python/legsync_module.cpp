@@ -15,6 +15,7 @@
 
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/summary_json.hpp"
+#include "legsync/io/timeseries_files.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/sim/integration_error.hpp"
 #include "legsync/sim/simulate.hpp"
@@ -142,13 +143,18 @@ py::dict run(const py::object& scenario_argument, const Overrides& overrides) {
 
 /// legsync.sweep(): run_sweep() with the GIL released; the table as numpy arrays.
 py::dict sweep(const py::object& spec_path, const std::string& out, int threads, bool keep_cases,
-               bool restart) {
+               bool restart, const std::string& timeseries) {
+  const std::optional<TimeseriesFormat> format = timeseries_format_from_string(timeseries);
+  if (!format) {
+    throw py::value_error("timeseries: got \"" + timeseries + "\", expected \"csv\", \"npy\" or \"both\"");
+  }
   const std::string spec_file = py::module_::import("os").attr("fspath")(spec_path).cast<std::string>();
   const SweepSpec spec = read_sweep_spec(spec_file);
   SweepOptions options;
   options.out = py::module_::import("os").attr("fspath")(py::str(out)).cast<std::string>();
   options.threads = threads;
   options.keep_case_files = keep_cases;
+  options.case_timeseries = *format;
   options.restart = restart;
   SweepSummary summary;
   {
@@ -251,8 +257,11 @@ mid-way, naming the time and the state. The GIL is released while the simulation
 
   m.def("sweep", &python::sweep, py::arg("spec"), py::arg("out") = "out/sweep", py::kw_only(),
         py::arg("threads") = 0, py::arg("keep_cases") = false, py::arg("restart") = false,
+        py::arg("timeseries") = "csv",
         R"doc(Runs a sweep spec (docs/sweeps.md), as `legsync sweep SPEC --out OUT` does: every case on
 `threads` threads (0: all cores), resumable, writing OUT/sweep.csv and the per-case results.
+With keep_cases, each ok case keeps summary.json and its time series: timeseries="csv",
+"npy" (timeseries.npy, numpy.load-able) or "both", as the command line's --timeseries.
 
 Returns a dict: "values" {scenario key: numpy array of the case values}, "status" (list of
 "ok", "failed", "invalid"), "message", "sync_time_1" and "sync_time_2" (numpy arrays, s; NaN

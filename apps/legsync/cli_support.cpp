@@ -64,4 +64,13 @@ void remove_files(const fs::path& folder, std::span<const char* const> files) no
   for (const char* name : files) fs::remove(folder / name, ignored);
 }
 
+CLI::Option* add_timeseries_option(CLI::App& command, TimeseriesFormat& format,
+                                   const std::string& description) {
+  return command
+      .add_option_function<std::string>(
+          "--timeseries",
+          [&format](const std::string& name) { format = *timeseries_format_from_string(name); }, description)
+      ->check(CLI::IsMember({"csv", "npy", "both"}));
+}
+
 }  // namespace legsync::cli

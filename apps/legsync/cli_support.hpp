@@ -2,6 +2,7 @@
 // output folders that never hold a stale result.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <filesystem>
 #include <iosfwd>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "legsync/io/timeseries_files.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/scenario/scenario.hpp"
 
@@ -23,6 +25,11 @@ namespace legsync::cli {
 void print_warnings(const std::vector<std::string>& warnings);
 /// The sync, tracking, RMS and peak-torque lines of a run's summary.
 void print_metrics(std::ostream& out, const Scenario& scenario, const RunMetrics& metrics);
+
+/// Adds `--timeseries csv|npy|both` to `command`, setting `format`; `description` says what it
+/// chooses for that command (the choices are listed by CLI11).
+CLI::Option* add_timeseries_option(CLI::App& command, TimeseriesFormat& format,
+                                   const std::string& description);
 
 /// Creates `folder` (OutputError when it cannot be, or cannot be written), then removes the
 /// `files` of an earlier run so that a run failing now leaves none that could pass for its.

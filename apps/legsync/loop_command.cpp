@@ -39,7 +39,7 @@
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/loop_summary_json.hpp"
 #include "legsync/io/scenario_reader.hpp"
-#include "legsync/io/timeseries_csv.hpp"
+#include "legsync/io/timeseries_files.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/model/kinematics.hpp"
 #include "legsync/plot/jitter_histogram.hpp"
@@ -56,7 +56,8 @@ constexpr int kExitFailed = 1;
 constexpr int kExitBad = 2;
 
 /// The files a loop writes; removed before a new loop so a failed one leaves none behind.
-constexpr const char* kLoopFiles[] = {"loop.csv", "timeseries.csv", "loop_summary.json", "loop_jitter.png"};
+constexpr const char* kLoopFiles[] = {"loop.csv", "timeseries.csv", "timeseries.npy", "loop_summary.json",
+                                      "loop_jitter.png"};
 
 /// A bound on the pre-sized log (about 300 bytes a tick): 2e6 ticks is 33 min at 1 kHz.
 constexpr long kMaxTicks = 2'000'000;
@@ -229,6 +230,10 @@ CLI::App* add_loop_subcommand(CLI::App& app, LoopOptions& options) {
   loop->add_option("--substeps", options.substeps,
                    "RK4 steps of the plant per control period (default: each at most 0.1 ms)")
       ->check(CLI::Range(1, 100000));
+  add_timeseries_option(
+      *loop, options.timeseries,
+      "Which time series of the loop's plant to write: csv (timeseries.csv, as `legsync run`'s; "
+      "the default), npy (timeseries.npy) or both");
   loop->add_flag("-q,--quiet", options.quiet, "Print nothing but errors");
   return loop;
 }
@@ -386,7 +391,7 @@ int loop_command(const LoopOptions& options) {
              std::to_string(static_cast<int>(loop.statuses()[i][1])) + '\n';
     }
     write_file_atomically(out / "loop.csv", csv);
-    write_timeseries_csv(out / "timeseries.csv", loop.rows());
+    write_timeseries_files(out, loop.rows(), options.timeseries);
 
     std::ostringstream title;
     title << "legsync loop: scenario \"" << scenario.name << "\", " << options.rate << " Hz for "
@@ -456,7 +461,9 @@ int loop_command(const LoopOptions& options) {
             << std::setprecision(4);
       }
       print_metrics(std::cout, scenario, metrics);
-      std::cout << "  wrote " << (out / "loop.csv").string() << ", timeseries.csv, loop_summary.json";
+      std::cout << "  wrote " << (out / "loop.csv").string();
+      for (const std::string_view file : timeseries_files(options.timeseries)) std::cout << ", " << file;
+      std::cout << ", loop_summary.json";
       for (const fs::path& f : figures) std::cout << ", " << f.filename().string();
       std::cout << "\n";
     }

@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "legsync/io/timeseries_files.hpp"
+
 namespace legsync::cli {
 
 struct LoopOptions {
@@ -18,12 +20,13 @@ struct LoopOptions {
   bool quiet = false;
   int priority = 80;  ///< SCHED_FIFO priority asked for
   int substeps = 0;   ///< RK4 steps of the plant per control period; 0: each at most 0.1 ms
+  TimeseriesFormat timeseries = TimeseriesFormat::csv;  ///< which time series files
 };
 
 /// Adds the `loop` subcommand and its options to `app`, filling `options`.
 CLI::App* add_loop_subcommand(CLI::App& app, LoopOptions& options);
 
-/// Runs the loop, prints its report and writes loop.csv, timeseries.csv, loop_summary.json
+/// Runs the loop, prints its report and writes loop.csv, timeseries.csv (or .npy), loop_summary.json
 /// and loop_jitter.png into options.out. Exit code 0, 2 (bad input) or 1 (failed run).
 int loop_command(const LoopOptions& options);
 

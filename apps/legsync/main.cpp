@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bench_command.hpp"
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "legsync/io/summary_json.hpp"
 #include "loop_command.hpp"
@@ -33,17 +34,10 @@ int main(int argc, char** argv) {
   run_app->add_option("--atol", run.atol, "Override simulation.atol (adaptive integrators)");
   run_app->add_option("--max-step", run.max_step, "Override simulation.max_step, s (adaptive integrators)");
   run_app->add_option("--step", run.step, "Override simulation.step, s (rk4)");
-  std::string run_timeseries = "csv";
-  run_app
-      ->add_option("--timeseries", run_timeseries,
-                   "Which time series to write: csv (timeseries.csv, the contract's file), npy "
-                   "(timeseries.npy, the same rows as a NumPy record array: numpy.load(file)[\"qs1\"]; "
-                   "written in about a twentieth of the CSV's time) or both")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"csv", "npy", "both"}))
-      ->each([&run](const std::string& name) {
-        run.timeseries = *legsync::timeseries_format_from_string(name);
-      });
+  add_timeseries_option(*run_app, run.timeseries,
+                        "Which time series to write: csv (timeseries.csv, the contract's file; the default), "
+                        "npy (timeseries.npy, the same rows as a NumPy record array: "
+                        "numpy.load(file)[\"qs1\"]; written in about a twentieth of the CSV's time) or both");
 
   CheckOptions check;
   CLI::App* check_app = app.add_subcommand(

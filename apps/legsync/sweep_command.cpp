@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/plot/figures.hpp"
@@ -149,15 +150,9 @@ CLI::App* add_sweep_subcommand(CLI::App& app, SweepCommandOptions& options) {
   CLI::Option* keep = sweep->add_flag("--keep-cases", options.keep_cases,
                                       "Also write each case's timeseries.csv (or --timeseries) and "
                                       "summary.json into cases/<index>/");
-  sweep
-      ->add_option_function<std::string>(
-          "--timeseries",
-          [&options](const std::string& name) {
-            options.case_timeseries = *timeseries_format_from_string(name);
-          },
-          "With --keep-cases, which time series each case keeps: csv (timeseries.csv), npy "
-          "(timeseries.npy, as `legsync run --timeseries npy`) or both; default csv")
-      ->check(CLI::IsMember({"csv", "npy", "both"}))
+  add_timeseries_option(*sweep, options.case_timeseries,
+                        "With --keep-cases, which time series each case keeps: csv (timeseries.csv; the "
+                        "default), npy (timeseries.npy, as `legsync run --timeseries npy`) or both")
       ->needs(keep);
   sweep->add_flag("--restart", options.restart,
                   "Discard the folder's results (also another spec's) and run every case again");

@@ -145,6 +145,24 @@ TEST_F(LoopCliTest, AntiPhaseAndAFasterRateRun) {
   expect_distribution(summary["period_jitter_us"], "period_jitter_us");
 }
 
+TEST_F(LoopCliTest, TimeseriesNpyWritesTheSameRowsAsTheCsvWouldAndRemovesTheOldCsv) {
+  const fs::path out = dir_ / "out";
+  const std::string loop = "loop --rate 1000 --duration 0.2 --no-figures -q --out " + quote(out.string());
+  ASSERT_EQ(legsync(loop).status, 0);
+  ASSERT_TRUE(fs::exists(out / "timeseries.csv"));
+  const CliResult r = legsync(loop + " --timeseries npy");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv")) << "the earlier run's CSV is removed";
+  const std::string npy = read_text(out / "timeseries.npy");
+  ASSERT_GT(npy.size(), 10u);
+  const std::size_t header =
+      10 + static_cast<unsigned char>(npy[8]) + 256u * static_cast<unsigned char>(npy[9]);
+  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "loop_summary.json"));
+  // One record of 27 doubles per row of the loop's plant.
+  EXPECT_EQ(npy.size(), header + summary["rows"].get<std::size_t>() * 27 * sizeof(double));
+  EXPECT_GT(summary["rows"].get<std::size_t>(), 0u);
+}
+
 TEST_F(LoopCliTest, WithFiguresWritesTheJitterHistogram) {
   const fs::path out = dir_ / "out";
   const CliResult r = legsync("loop --rate 500 --duration 0.2 --out " + quote(out.string()));

@@ -294,6 +294,27 @@ def test_sweep_matches_plain_runs(tmp_path):
     assert again["skipped"] == 2
 
 
+def test_sweep_keeps_cases_as_npy_that_numpy_reads(tmp_path):
+    base = tmp_path / "base.toml"
+    base.write_text(short_paper("0.5").replace("output_dt  = 0.001", "output_dt  = 0.01"))
+    spec = tmp_path / "spec.toml"
+    spec.write_text('name = "py"\nbase = "base.toml"\n[design]\ntype = "grid"\n'
+                    '[[parameters]]\nkey = "slave.controller.boundary_layer"\nvalues = [0.05, 0.1]\n')
+    out = tmp_path / "out"
+    result = legsync.sweep(spec, str(out), threads=1, keep_cases=True, timeseries="npy")
+    assert result["ok"] == 2
+    case0 = out / "cases" / "0"
+    assert not (case0 / "timeseries.csv").exists()
+    array = np.load(case0 / "timeseries.npy", allow_pickle=False)
+    assert list(array.dtype.names) == COLUMNS and array.shape == (51,)
+    # Case 0 is the base scenario itself (boundary layer 0.05): its run's columns.
+    run = legsync.run(base)
+    for name in COLUMNS:
+        np.testing.assert_array_equal(array[name], run["columns"][name], err_msg=name)
+    with pytest.raises(ValueError, match="timeseries"):
+        legsync.sweep(spec, str(out), keep_cases=True, timeseries="parquet")
+
+
 def test_sweep_bad_spec_is_a_value_error(tmp_path):
     spec = tmp_path / "spec.toml"
     spec.write_text('name = "py"\nbase = "paper"\n[design]\ntype = "grid"\n'
