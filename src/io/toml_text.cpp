@@ -26,6 +26,14 @@ std::optional<std::pair<char32_t, std::size_t>> decode(std::string_view text, st
   return std::pair{c, length};
 }
 
+/// The error of a text at `line` and `column` (1-based): "SOURCE:LINE:COLUMN: not valid TOML:
+/// WHAT", as toml++'s own errors are reported.
+[[noreturn]] void refuse_at(std::string_view source, std::size_t line, std::size_t column,
+                            const std::string& what) {
+  throw TomlSyntaxError(std::string(source) + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                        ": not valid TOML: " + what);
+}
+
 /// "U+00A7" for the UTF-8 sequence at `text[at]`, or "byte 0xD1" when it is not one (as decode
 /// reads it: an overlong or surrogate sequence is not one).
 std::string describe_character(std::string_view text, std::size_t at) {
@@ -60,8 +68,7 @@ void check_characters(std::string_view text, std::string_view source) {
   bool after_line_ending_backslash = false;
   bool in_number = false;  // in code, inside a value that starts with a digit or a sign
   const auto refuse = [&](std::size_t at, const std::string& what) {
-    throw TomlSyntaxError(std::string(source) + ":" + std::to_string(line) + ":" +
-                          std::to_string(at - line_start + 1) + ": not valid TOML: " + what);
+    refuse_at(source, line, at - line_start + 1, what);
   };
   const auto starts = [&](std::size_t at, std::string_view s) { return text.substr(at, s.size()) == s; };
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -224,70 +231,64 @@ void append_utf8(std::string& out, char32_t c) {
   out += static_cast<char>(0x80 | (c & 0x3F));
 }
 
-/// In a document that needs stand-ins, an escape `\UXXXXXXXX` naming one would come back as
-/// the original character too: refused, with its line and column. A backslash counts when an
-/// odd number of them stand before the U (`\\U000F0000` is a backslash, then text); so does
-/// one in a literal string or a comment, where TOML has no escapes: in such a document, with
-/// such text, a clear refusal rather than a wrong value.
-void refuse_escaped_stand_ins(std::string_view text, std::string_view source) {
-  std::size_t line = 1, line_start = 0, backslashes = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-    if (c == 'U' && backslashes % 2 == 1 && i + 8 < text.size()) {
-      char32_t value = 0;
-      bool hex = true;
-      for (std::size_t k = 1; k <= 8 && hex; ++k) {
-        const char h = text[i + k];
-        const int digit = h >= '0' && h <= '9'   ? h - '0'
-                          : h >= 'a' && h <= 'f' ? h - 'a' + 10
-                          : h >= 'A' && h <= 'F' ? h - 'A' + 10
-                                                 : -1;
-        hex = digit >= 0;
-        value = value * 16 + static_cast<char32_t>(digit);
-      }
-      if (hex && original_of(value)) {
-        char message[160];
-        std::snprintf(message, sizeof message,
-                      ":%zu:%zu: not valid TOML: the escape \\U%08X names U+%05X, a private-use character "
-                      "that legsync reserves (U+%05X..U+%05X): not accepted",
-                      line, i - line_start, static_cast<unsigned>(value), static_cast<unsigned>(value),
-                      static_cast<unsigned>(kStandInBase),
-                      static_cast<unsigned>(kStandInBase + kStandInCount - 1));
-        throw TomlSyntaxError(std::string(source) + message);
-      }
-    }
-    backslashes = c == '\\' ? backslashes + 1 : 0;
+/// "U+F0000, a private-use character that legsync reserves (U+F0000..U+F0BCA): not accepted".
+std::string reserved_character(char32_t c) {
+  char what[128];
+  std::snprintf(what, sizeof what,
+                "U+%05X, a private-use character that legsync reserves (U+%05X..U+%05X): not accepted",
+                static_cast<unsigned>(c), static_cast<unsigned>(kStandInBase),
+                static_cast<unsigned>(kStandInBase + kStandInCount - 1));
+  return what;
+}
+
+/// The code point that the eight hex digits at text[at] name; nullopt when they are not eight
+/// hex digits.
+std::optional<char32_t> eight_hex_digits(std::string_view text, std::size_t at) {
+  if (at + 8 > text.size()) return std::nullopt;
+  char32_t value = 0;
+  for (std::size_t k = at; k < at + 8; ++k) {
+    const char h = text[k];
+    const int digit = h >= '0' && h <= '9'   ? h - '0'
+                      : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                      : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                             : -1;
+    if (digit < 0) return std::nullopt;
+    value = value * 16 + static_cast<char32_t>(digit);
   }
+  return value;
 }
 
 /// `text` with every character of kUndefinedRanges replaced by its stand-in; nullopt when it
 /// has none (the common case: the text is parsed as it is). A stand-in in the text itself
-/// would come back as another character, so it is refused, with its line and column.
+/// would come back as another character, so it is refused, with its line and column. So is,
+/// in a text that needs stand-ins, an escape `\UXXXXXXXX` naming one: a backslash counts when
+/// an odd number of them stand before the U (`\\U000F0000` is a backslash, then text), in a
+/// literal string or a comment too, where TOML has no escapes: in such a text, with such
+/// words, a clear refusal rather than a wrong value.
 std::optional<std::string> with_stand_ins(std::string_view text, std::string_view source) {
+  struct Escape {
+    std::size_t line, column;
+    char32_t named;
+  };
+  std::optional<Escape> escaped_stand_in;  // the first; refused only if stand-ins are needed
   std::optional<std::string> out;
-  std::size_t line = 1, line_start = 0, copied = 0;
+  std::size_t line = 1, line_start = 0, copied = 0, backslashes = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '\n') {
+    const char byte = text[i];
+    if (byte == '\n') {
       ++line;
       line_start = i + 1;
     }
+    if (byte == 'U' && backslashes % 2 == 1 && !escaped_stand_in) {
+      if (const auto named = eight_hex_digits(text, i + 1); named && original_of(*named)) {
+        escaped_stand_in = Escape{line, i - line_start, *named};  // the column of its backslash
+      }
+    }
+    backslashes = byte == '\\' ? backslashes + 1 : 0;
     const auto decoded = decode(text, i);
     if (!decoded) continue;
     const auto [c, length] = *decoded;
-    if (original_of(c)) {
-      char position[64];
-      std::snprintf(position, sizeof position, ":%zu:%zu: ", line, i - line_start + 1);
-      char what[128];
-      std::snprintf(what, sizeof what,
-                    "U+%05X, a private-use character that legsync reserves (U+%05X..U+%05X): not accepted",
-                    static_cast<unsigned>(c), static_cast<unsigned>(kStandInBase),
-                    static_cast<unsigned>(kStandInBase + kStandInCount - 1));
-      throw TomlSyntaxError(std::string(source) + position + "not valid TOML: " + what);
-    }
+    if (original_of(c)) refuse_at(source, line, i - line_start + 1, reserved_character(c));
     if (const auto stand_in = stand_in_for(c)) {
       if (!out) out.emplace().reserve(text.size() + 64);
       out->append(text.substr(copied, i - copied));
@@ -296,10 +297,14 @@ std::optional<std::string> with_stand_ins(std::string_view text, std::string_vie
     }
     i += length - 1;
   }
-  if (out) {
-    out->append(text.substr(copied));
-    refuse_escaped_stand_ins(text, source);
+  if (!out) return out;
+  if (escaped_stand_in) {
+    char escape[16];
+    std::snprintf(escape, sizeof escape, "\\U%08X", static_cast<unsigned>(escaped_stand_in->named));
+    refuse_at(source, escaped_stand_in->line, escaped_stand_in->column,
+              "the escape " + std::string(escape) + " names " + reserved_character(escaped_stand_in->named));
   }
+  out->append(text.substr(copied));
   return out;
 }
 
@@ -362,8 +367,7 @@ toml::table parse_toml_text(std::string_view text, std::string_view source) {
     const toml::source_position begin = error.source().begin;
     std::string description(error.description());
     restore_originals(description);
-    throw TomlSyntaxError(std::string(source) + ":" + std::to_string(begin.line) + ":" +
-                          std::to_string(begin.column) + ": not valid TOML: " + description);
+    refuse_at(source, begin.line, begin.column, description);
   }
 }
 
