@@ -12,22 +12,22 @@ std::optional<TimeseriesFormat> timeseries_format_from_string(std::string_view n
   return std::nullopt;
 }
 
+namespace {
+bool writes_csv(TimeseriesFormat format) noexcept { return format != TimeseriesFormat::npy; }
+bool writes_npy(TimeseriesFormat format) noexcept { return format != TimeseriesFormat::csv; }
+}  // namespace
+
 std::vector<std::string_view> timeseries_files(TimeseriesFormat format) {
-  switch (format) {
-    case TimeseriesFormat::csv:
-      return {kTimeseriesFileNames[0]};
-    case TimeseriesFormat::npy:
-      return {kTimeseriesFileNames[1]};
-    case TimeseriesFormat::both:
-      break;
-  }
-  return {kTimeseriesFileNames[0], kTimeseriesFileNames[1]};
+  std::vector<std::string_view> files;
+  if (writes_csv(format)) files.push_back(kTimeseriesFileNames[0]);
+  if (writes_npy(format)) files.push_back(kTimeseriesFileNames[1]);
+  return files;
 }
 
 void write_timeseries_files(const std::filesystem::path& folder, const std::vector<OutputRow>& rows,
                             TimeseriesFormat format) {
-  if (format != TimeseriesFormat::npy) write_timeseries_csv(folder / kTimeseriesFileNames[0], rows);
-  if (format != TimeseriesFormat::csv) write_timeseries_npy(folder / kTimeseriesFileNames[1], rows);
+  if (writes_csv(format)) write_timeseries_csv(folder / kTimeseriesFileNames[0], rows);
+  if (writes_npy(format)) write_timeseries_npy(folder / kTimeseriesFileNames[1], rows);
 }
 
 }  // namespace legsync
