@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/npy.hpp"
 #include "cli_runner.hpp"
 #include "legsync/io/scenario_reader.hpp"
 #include "legsync/io/summary_json.hpp"
@@ -414,8 +415,7 @@ TEST_F(CliTest, TimeseriesOptionChoosesTheFilesAndRemovesTheOtherOnesOldCopy) {
   ASSERT_EQ(r.status, kExitSuccess) << r.output;
   EXPECT_CONTAINS(r.output, "timeseries.npy");
   const std::string npy = read_text(out / "timeseries.npy");
-  const std::size_t header =
-      10 + static_cast<unsigned char>(npy[8]) + 256u * static_cast<unsigned char>(npy[9]);
+  const std::size_t header = test::npy_data_offset(npy);
   ASSERT_EQ(npy.size(), header + 201 * 27 * sizeof(double));
   double qm1 = 0.0;
   std::memcpy(&qm1, npy.data() + header + 3 * sizeof(double), sizeof qm1);

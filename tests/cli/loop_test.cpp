@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "../common/npy.hpp"
 #include "cli_runner.hpp"
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
@@ -155,8 +156,7 @@ TEST_F(LoopCliTest, TimeseriesNpyWritesTheSameRowsAsTheCsvWouldAndRemovesTheOldC
   EXPECT_FALSE(fs::exists(out / "timeseries.csv")) << "the earlier run's CSV is removed";
   const std::string npy = read_text(out / "timeseries.npy");
   ASSERT_GT(npy.size(), 10u);
-  const std::size_t header =
-      10 + static_cast<unsigned char>(npy[8]) + 256u * static_cast<unsigned char>(npy[9]);
+  const std::size_t header = test::npy_data_offset(npy);
   const nlohmann::json summary = nlohmann::json::parse(read_text(out / "loop_summary.json"));
   // One record of 27 doubles per row of the loop's plant.
   EXPECT_EQ(npy.size(), header + summary["rows"].get<std::size_t>() * 27 * sizeof(double));

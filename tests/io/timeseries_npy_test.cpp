@@ -14,6 +14,7 @@
 #include <random>
 #include <regex>
 
+#include "../common/npy.hpp"
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/timeseries_csv.hpp"
@@ -39,12 +40,12 @@ struct NpyFile {
 NpyFile parse_header(const std::string& bytes) {
   NpyFile file;
   EXPECT_GE(bytes.size(), 10u);
+  if (bytes.size() < 10) return file;
   EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
   EXPECT_EQ(bytes[6], '\x01');  // major version
   EXPECT_EQ(bytes[7], '\x00');  // minor version
-  const std::size_t length =
-      static_cast<unsigned char>(bytes[8]) + 256u * static_cast<unsigned char>(bytes[9]);  // little-endian
-  file.data_offset = 10 + length;
+  file.data_offset = test::npy_data_offset(bytes);
+  const std::size_t length = file.data_offset - 10;
   EXPECT_LE(file.data_offset, bytes.size());
   file.dictionary = bytes.substr(10, length);
   return file;

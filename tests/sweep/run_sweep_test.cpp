@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "../common/npy.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/sim/simulate.hpp"
 #include "legsync/sweep/case_result.hpp"
@@ -244,8 +245,7 @@ TEST_F(RunSweepTest, KeptCasesHoldTheTimeseriesFormatAskedForAndAnotherFormatRun
   ASSERT_TRUE(fs::exists(case2 / "timeseries.npy"));
   // 201 records of 27 doubles after the header, the same rows as the CSV.
   const std::string npy_bytes = read_text(case2 / "timeseries.npy");
-  const std::size_t header =
-      10 + static_cast<unsigned char>(npy_bytes[8]) + 256u * static_cast<unsigned char>(npy_bytes[9]);
+  const std::size_t header = test::npy_data_offset(npy_bytes);
   ASSERT_EQ(npy_bytes.size(), header + 201 * 27 * sizeof(double));
   const std::string last_line = csv_text.substr(csv_text.rfind('\n', csv_text.size() - 2) + 1);
   double last_t = 0.0;
