@@ -91,6 +91,17 @@ void closed_loop_observe(benchmark::State& state) {
 }
 BENCHMARK(closed_loop_observe);
 
+/// Building the paper scenario's master trajectory (make_trajectory: the path checked by
+/// inverse kinematics and its table built), which every run does before its clock starts.
+void paper_trajectory_build(benchmark::State& state) {
+  const Scenario scenario = paper_scenario();
+  for (auto _ : state) {
+    MasterTrajectory trajectory = make_trajectory(scenario);
+    benchmark::DoNotOptimize(trajectory);
+  }
+}
+BENCHMARK(paper_trajectory_build)->Unit(benchmark::kMicrosecond);
+
 /// Writing the paper run's 15001 rows (its own dopri5 run) into a new file, as `legsync run` does
 /// (it removes an earlier run's results first; the removal is not timed): timeseries.csv
 /// (shortest round-trip decimals) and timeseries.npy (the doubles).

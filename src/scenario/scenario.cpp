@@ -9,6 +9,14 @@
 namespace legsync {
 namespace {
 
+/// A circle's PathError as the ScenarioError of key "trajectory" (its message starts with
+/// "trajectory: ", kept as the key).
+ScenarioError path_refusal(const PathError& error) {
+  const std::string message = error.what();
+  const std::string prefix = "trajectory: ";
+  return ScenarioError("trajectory", message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
+}
+
 std::string number(double value) {
   std::ostringstream out;
   out.precision(17);
@@ -76,7 +84,16 @@ double Scenario::delay() const noexcept { return sync.mode == SyncMode::anti_pha
 
 std::vector<std::string> validate(const Scenario& scenario) {
   std::vector<std::string> warnings = validate_settings(scenario);
-  (void)make_trajectory(scenario);
+  if (const CirclePath* circle = circle_path(scenario)) {
+    // The check alone, in closed form: the table a run needs is built by make_trajectory.
+    try {
+      CircleTrajectory::check_path(*circle, scenario.master.leg, scenario.simulation.duration);
+    } catch (const PathError& error) {
+      throw path_refusal(error);
+    }
+  } else {
+    (void)make_trajectory(scenario);
+  }
   return warnings;
 }
 
@@ -239,15 +256,10 @@ MasterTrajectory make_trajectory(const Scenario& scenario) {
         scenario.master.leg);
   }
   try {
-    return MasterTrajectory(CircleTrajectory(*circle_path(scenario), scenario.master.leg,
-                                             scenario.simulation.duration,
-                                             std::min(scenario.simulation.output_dt, 1e-3)));
+    return MasterTrajectory(
+        CircleTrajectory(*circle_path(scenario), scenario.master.leg, scenario.simulation.duration));
   } catch (const PathError& error) {
-    // PathError's message starts with "trajectory: "; keep it as the key.
-    const std::string message = error.what();
-    const std::string prefix = "trajectory: ";
-    throw ScenarioError("trajectory",
-                        message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
+    throw path_refusal(error);
   }
 }
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
+#include <string>
 
 namespace legsync {
 
@@ -22,62 +24,158 @@ double CirclePath::period() const noexcept {
   return omega == 0.0 ? std::numeric_limits<double>::infinity() : 2.0 * std::numbers::pi / std::abs(omega);
 }
 
+namespace {
+
+constexpr double kTurn = 2.0 * std::numbers::pi;
+
+/// The first time t in [0, span] at which cos(angle0 + omega t) < bound, if there is one.
+std::optional<double> first_time_cosine_below(double angle0, double omega, double bound, double span) {
+  if (std::cos(angle0) < bound) return 0.0;
+  if (!(bound > -1.0) || omega == 0.0 || !(span > 0.0)) return std::nullopt;
+  // cos < bound on (alpha, 2 pi - alpha) modulo 2 pi (bound > 1 failed at t = 0). cos being
+  // even, a decreasing angle is the increasing one of -angle.
+  const double alpha = std::acos(std::min(bound, 1.0));
+  const double start = omega > 0.0 ? angle0 : -angle0;
+  const double position = start - kTurn * std::floor(start / kTurn);  // in [0, 2 pi)
+  // Within the open arc only by rounding (cos said otherwise): on its boundary, now.
+  if (position > alpha && position < kTurn - alpha) return 0.0;
+  const double entry = position <= alpha ? alpha : kTurn + alpha;
+  const double t = (entry - position) / std::abs(omega);
+  return t <= span ? std::optional<double>(t) : std::nullopt;
+}
+
+/// The first time t >= from at which angle0 + omega t is `target` modulo 2 pi (omega != 0).
+double next_time_at_angle(double angle0, double omega, double target, double from) {
+  const double ahead = (omega > 0.0 ? 1.0 : -1.0) * (target - (angle0 + omega * from));
+  return from + (ahead - kTurn * std::floor(ahead / kTurn)) / std::abs(omega);
+}
+
+Vector2 foot_at(const CirclePath& path, double t) {
+  Vector2 x, dx, ddx;
+  path.foot(t, x, dx, ddx);
+  return x;
+}
+
+/// Where the foot path first goes beyond one of two squared distances from the hip.
+struct PathExcursion {
+  double first_time = 0.0;  ///< s
+  bool beyond_farthest = false;
+  /// s: where, from first_time to the span's end, the foot is farthest (beyond_farthest) or
+  /// nearest; first_time itself when that is where.
+  double worst_time = 0.0;
+};
+
+/// The first time in [0, span] at which |x_d|^2 leaves [nearest, farthest], if it does.
+std::optional<PathExcursion> first_excursion(const CirclePath& path, double span, double nearest,
+                                             double farthest) {
+  // |x_d|^2 = A - B cos(psi), psi = omega t + phase - angle of the center (SCENARIO.md's circle).
+  const double a = path.center.squaredNorm() + path.radius * path.radius;
+  const double b = 2.0 * path.radius * path.center.norm();
+  const double psi0 = path.phase - std::atan2(path.center[1], path.center[0]);
+  std::optional<PathExcursion> first;
+  for (const bool beyond_farthest : {true, false}) {
+    // |x|^2 > farthest where cos psi < (A - farthest) / B; |x|^2 < nearest where
+    // cos(psi + pi) < (nearest - A) / B. (B = 0: the hip at the center, a constant distance.)
+    const double sign = beyond_farthest ? 1.0 : -1.0;
+    const double bound = beyond_farthest ? farthest : nearest;
+    const std::optional<double> start =
+        b == 0.0 ? (sign * (a - bound) > 0.0 ? std::optional<double>(0.0) : std::nullopt)
+                 : first_time_cosine_below(beyond_farthest ? psi0 : psi0 + std::numbers::pi, path.omega,
+                                           sign * (a - bound) / b, span);
+    if (!start) continue;
+    // On [start, span] the extreme is at an end or where psi is pi (farthest) or 0 (nearest).
+    const auto worse = [&](double t, double than) {
+      return sign * (foot_at(path, t).squaredNorm() - foot_at(path, than).squaredNorm()) > 0.0;
+    };
+    PathExcursion excursion{*start, beyond_farthest, *start};
+    if (path.omega != 0.0 && b != 0.0) {
+      const double extreme =
+          next_time_at_angle(psi0, path.omega, beyond_farthest ? std::numbers::pi : 0.0, *start);
+      if (extreme <= span && worse(extreme, excursion.worst_time)) excursion.worst_time = extreme;
+      if (worse(span, excursion.worst_time)) excursion.worst_time = span;
+    }
+    // A path that only touches the bound can cross it by rounding: the point itself decides.
+    const double worst = foot_at(path, excursion.worst_time).squaredNorm();
+    if (!(worst > farthest || worst < nearest)) continue;
+    if (!first || excursion.first_time < first->first_time) first = excursion;
+  }
+  return first;
+}
+
+std::string point_text(const CirclePath& path, double t) {
+  const Vector2 x = foot_at(path, t);
+  std::ostringstream text;
+  text.precision(6);
+  text << "t = " << t << " s, point (x, y) = (" << x[0] << ", " << x[1] << ") m";
+  return text.str();
+}
+
+}  // namespace
+
+void CircleTrajectory::check_path(const CirclePath& path, const LegModel& leg, double duration,
+                                  double singularity_threshold) {
+  const double span = path.omega == 0.0 ? 0.0 : std::min(duration, path.period());
+  const double l1 = leg.l1(), l2 = leg.l2();
+  const double squares = l1 * l1 + l2 * l2, twice_product = 2.0 * l1 * l2;
+  // |D| <= 1 (within reach) and |sin q2| >= threshold, i.e. |D| <= sqrt(1 - threshold^2), are
+  // bands of |x|^2 = l1^2 + l2^2 + 2 l1 l2 D. A path that leaves the reach passes the
+  // singularity first, unless it starts outside: the reach is the more basic refusal.
+  const double singular_d = std::sqrt(std::max(0.0, 1.0 - singularity_threshold * singularity_threshold));
+  std::ostringstream message;
+  message.precision(6);
+  message << "trajectory: the foot path ";
+  // Each refusal names the first time and point, then the worst point from there on if it is
+  // another.
+  if (const auto out = first_excursion(path, span, (l1 - l2) * (l1 - l2), (l1 + l2) * (l1 + l2))) {
+    const double first = foot_at(path, out->first_time).norm(), worst = foot_at(path, out->worst_time).norm();
+    message << "is out of the master leg's reach ";
+    if (out->worst_time == out->first_time) {
+      message << "at " << point_text(path, out->first_time) << ": its distance from the hip, " << first
+              << " m, is";
+    } else {
+      message << "from " << point_text(path, out->first_time) << ": its distance from the hip "
+              << (out->beyond_farthest ? "grows" : "falls") << " to " << worst << " m at "
+              << point_text(path, out->worst_time) << ",";
+    }
+    message << " outside [|l1 - l2|, l1 + l2] = [" << std::abs(l1 - l2) << ", " << l1 + l2 << "] m";
+    throw PathError(message.str(), out->first_time, foot_at(path, out->first_time));
+  }
+  if (const auto singular = first_excursion(path, span, squares - twice_product * singular_d,
+                                            squares + twice_product * singular_d)) {
+    const auto sin_q2 = [&](double t) {
+      const double d = (foot_at(path, t).squaredNorm() - squares) / twice_product;
+      return std::sqrt(std::max(0.0, 1.0 - d * d));
+    };
+    message << "passes a knee singularity (" << (singular->beyond_farthest ? "straight" : "folded")
+            << " knee, det J = 0) ";
+    if (singular->worst_time == singular->first_time) {
+      message << "at " << point_text(path, singular->first_time)
+              << ": |sin q2| = " << sin_q2(singular->first_time) << " <";
+    } else {
+      message << "from " << point_text(path, singular->first_time) << ": |sin q2| falls to "
+              << sin_q2(singular->worst_time) << " at " << point_text(path, singular->worst_time)
+              << ", below";
+    }
+    message << " " << singularity_threshold;
+    throw PathError(message.str(), singular->first_time, foot_at(path, singular->first_time));
+  }
+}
+
 CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration,
-                                   double check_spacing, double singularity_threshold)
+                                   double singularity_threshold)
     : path_(path), leg_(leg) {
+  check_path(path, leg, duration, singularity_threshold);
   // The foot goes round the same circle every period: a run longer than one revolution is
-  // checked over one, and q1 then gains 2 pi times the path's winding number about the hip
-  // each revolution. So the check's cost is bounded by the path, not by the run's length.
-  // With omega = 0 the foot stands still: its one point is the whole path.
+  // tabled over one, and q1 then gains 2 pi times the path's winding number about the hip
+  // each revolution. With omega = 0 the foot stands still: its one point is the whole path.
   const double period = path.period();
   checked_span_ = path.omega == 0.0 ? 0.0 : std::min(duration, period);
-  // Sample finely enough that q1 moves far less than pi between samples (the unwrapping
-  // relies on it): at most 1/2000 of a revolution, and at least as finely as the caller
-  // asks, within 10^7 samples (a slow path over a long run).
-  double spacing = check_spacing;
-  spacing = std::max(spacing, checked_span_ / 1e7);
-  if (path.omega != 0.0) spacing = std::min(spacing, period / 2000.0);
-  const auto intervals =
-      checked_span_ > 0.0 ? static_cast<std::size_t>(std::ceil(checked_span_ / spacing)) : std::size_t{0};
-  // (With one sample any spacing does: evaluate's index is clamped to it.)
-  sample_spacing_ = intervals == 0 ? 1.0 : checked_span_ / static_cast<double>(intervals);
-  inverse_spacing_ = 1.0 / sample_spacing_;
-  unwrapped_q1_.reserve(intervals + 1);
-  for (std::size_t k = 0; k <= intervals; ++k) {
-    const double t = static_cast<double>(k) * sample_spacing_;
-    Vector2 x, dx, ddx;
-    path_.foot(t, x, dx, ddx);
-    const InverseKinematicsResult ik = inverse_kinematics(leg_, x, path_.knee, singularity_threshold);
-    if (ik.status != InverseKinematicsStatus::ok) {
-      std::ostringstream message;
-      message.precision(6);
-      message << "trajectory: the foot path ";
-      if (ik.status == InverseKinematicsStatus::unreachable) {
-        message << "is out of the master leg's reach at t = " << t << " s, point (x, y) = (" << x[0] << ", "
-                << x[1] << ") m: its distance from the hip, " << x.norm()
-                << " m, is outside [|l1 - l2|, l1 + l2] = [" << std::abs(leg_.l1() - leg_.l2()) << ", "
-                << leg_.l1() + leg_.l2() << "] m";
-      } else {
-        message << "passes a knee singularity (straight or folded knee, det J = 0) at t = " << t
-                << " s, point (x, y) = (" << x[0] << ", " << x[1]
-                << ") m: |sin q2| = " << std::sqrt(std::max(0.0, 1.0 - ik.D * ik.D)) << " < "
-                << singularity_threshold;
-      }
-      throw PathError(message.str(), t, x);
-    }
-    double q1 = ik.q[0];
-    if (!unwrapped_q1_.empty()) {
-      const double previous = unwrapped_q1_.back();
-      q1 += 2.0 * std::numbers::pi * std::round((previous - q1) / (2.0 * std::numbers::pi));
-    }
-    unwrapped_q1_.push_back(q1);
-  }
+  hip_inside_ = path.center.norm() < path.radius;
+  center_angle_ = std::atan2(path.center[1], path.center[0]);
   revolves_ = duration > period;
-  if (revolves_) {
-    // The last sample is the first one a revolution later: the same posture, q1 shifted.
-    winding_shift_ = 2.0 * std::numbers::pi *
-                     std::round((unwrapped_q1_.back() - unwrapped_q1_.front()) / (2.0 * std::numbers::pi));
-  }
+  if (revolves_ && hip_inside_) winding_shift_ = path.omega > 0.0 ? kTurn : -kTurn;
+  // q1(0) the principal value, in [-pi, pi], as the inverse kinematics gives it (kinematics.hpp).
+  q1_offset_ = -kTurn * std::round(exact_evaluate(0.0).joints.q[0] / kTurn);
   if (checked_span_ > 0.0) {
     constexpr double kIntervalsPerRevolution = 1024.0;
     constexpr std::size_t kMaxIntervals = 65536;
@@ -86,6 +184,23 @@ CircleTrajectory::CircleTrajectory(const CirclePath& path, const LegModel& leg, 
     table_intervals = std::max<std::size_t>(table_intervals, 1);
     while (!build_table(table_intervals) && table_intervals < kMaxIntervals) table_intervals *= 2;
   }
+}
+
+double CircleTrajectory::foot_angle(double t, const Vector2& foot) const noexcept {
+  // Measured from a direction that stays within 90 degrees of the foot's, so that atan2 never
+  // wraps: the center's when the hip is outside the circle (center . x_d >= |c| (|c| - r) >= 0),
+  // else the foot's own direction from the center, -u(omega t + phase), which turns with the
+  // path ((-u) . x_d = r - center . u > 0).
+  Vector2 axis;
+  double axis_angle;
+  if (hip_inside_) {
+    axis = (foot - path_.center) / path_.radius;
+    axis_angle = path_.omega * t + path_.phase + std::numbers::pi;
+  } else {
+    axis = path_.center;
+    axis_angle = center_angle_;
+  }
+  return axis_angle + std::atan2(axis[0] * foot[1] - axis[1] * foot[0], axis.dot(foot));
 }
 
 namespace {
@@ -107,8 +222,8 @@ void quintic_hermite(double p0, double v0, double a0, double p1, double v1, doub
 bool CircleTrajectory::build_table(std::size_t intervals) {
   table_.clear();
   const double spacing = checked_span_ / static_cast<double>(intervals);
-  // The channels' values and time derivatives at the interval ends: q1 is unwrapped next to
-  // the checked samples (exact_evaluate), so it is continuous across the table.
+  // The channels' values and time derivatives at the interval ends: q1 is continuous along
+  // the path (exact_evaluate), so it is continuous across the table.
   struct Node {
     Eigen::Vector4d value, rate, acceleration;
   };
@@ -207,7 +322,7 @@ DesiredState CircleTrajectory::exact_evaluate(double t) const noexcept {
   // s2 = b sqrt(1 - D^2), and q1 = phi - psi, phi = atan2(y, x) the foot's angle and
   // psi = atan2(l2 s2, l1 + l2 c2); as (l1 + l2 c2)^2 + (l2 s2)^2 = r^2,
   // cos q1 = (x a + y b) / r^2 and sin q1 = (y a - x b) / r^2 with a = l1 + l2 c2, b = l2 s2.
-  // The constructor has checked every sample, so D stays within [-1, 1] between samples.
+  // The constructor has checked the whole path (check_path): the clamp of D only absorbs rounding.
   const double l1 = leg_.l1(), l2 = leg_.l2();
   const double x = state.foot[0], y = state.foot[1];
   const double r2 = x * x + y * y;
@@ -221,20 +336,12 @@ DesiredState CircleTrajectory::exact_evaluate(double t) const noexcept {
   trig.s1 = sin_q1 * inverse_r2;
   trig.s12 = trig.s1 * trig.c2 + trig.c1 * trig.s2;
   trig.c12 = trig.c1 * trig.c2 - trig.s1 * trig.s2;
-  // q1 continuous along the path: the principal value moved next to the checked sample, of
-  // the revolution t is in (t = revolutions * period + tau).
-  double tau = t, shift = 0.0;
-  if (revolves_ && t > checked_span_) {
-    const double revolutions = std::floor(t / checked_span_);
-    tau = t - revolutions * checked_span_;
-    shift = revolutions * winding_shift_;
-  }
-  const double index =
-      std::clamp(std::round(tau * inverse_spacing_), 0.0, static_cast<double>(unwrapped_q1_.size() - 1));
-  const double nearest = unwrapped_q1_[static_cast<std::size_t>(index)] + shift;
+  // q1 continuous along the path: the principal value moved by the turns that bring it next
+  // to foot angle - knee pi / 2, which is within pi / 2 of q1 (the header, hip_inside_).
   Vector2 q(std::atan2(sin_q1, cos_q1), std::atan2(trig.s2, trig.c2));
-  constexpr double kTurn = 2.0 * std::numbers::pi;
-  q[0] += kTurn * std::round((nearest - q[0]) * (1.0 / kTurn));
+  const double estimate =
+      foot_angle(t, state.foot) - (path_.knee >= 0 ? 0.5 : -0.5) * std::numbers::pi + q1_offset_;
+  q[0] += kTurn * std::round((estimate - q[0]) * (1.0 / kTurn));
   // J^-1 by its cofactors: det J = l1 l2 s2 (MODEL.md, "Kinematics").
   const Matrix2 J = jacobian(leg_, trig);
   const double inverse_det = 1.0 / (l1 * l2 * trig.s2);

@@ -5,7 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <optional>
+#include <random>
+#include <string>
 
 #include "../common/legs.hpp"
 
@@ -23,7 +28,7 @@ CirclePath paper_path() {
 }
 
 TEST(Circle, PaperPathStartsAtThePapersJoints) {
-  const CircleTrajectory trajectory(paper_path(), LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+  const CircleTrajectory trajectory(paper_path(), LegModel::from_physical(test::paper_master()), 15.0);
   const DesiredState start = trajectory.evaluate(0.0);
   EXPECT_NEAR(start.foot[0], 0.9, 1e-15);
   EXPECT_NEAR(start.foot[1], -1.0, 1e-15);
@@ -37,7 +42,7 @@ TEST(Circle, JointPathMapsBackToTheFootPathWithConsistentDerivatives) {
   for (int knee : {1, -1}) {
     CirclePath path = paper_path();
     path.knee = knee;
-    const CircleTrajectory trajectory(path, leg, 15.0, 1e-3);
+    const CircleTrajectory trajectory(path, leg, 15.0);
     const double h = 1e-5;
     for (double t = 0.05; t < 15.0; t += 0.37) {
       const DesiredState s = trajectory.evaluate(t);
@@ -61,7 +66,7 @@ TEST(Circle, ThighAngleIsUnwrappedAcrossPi) {
   path.radius = 0.3;
   path.omega = 2.0;
   path.phase = 0.0;
-  const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 20.0, 1e-3);
+  const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 20.0);
   double previous = trajectory.evaluate(0.0).joints.q[0];
   double low = previous, high = previous;
   for (double t = 0.001; t <= 20.0; t += 0.001) {
@@ -77,17 +82,16 @@ TEST(Circle, ThighAngleIsUnwrappedAcrossPi) {
 
 TEST(Circle, PathRoundTheHipKeepsQ1ContinuousOverAVeryLongRun) {
   // A foot circling the hip itself (centre 0, radius 1.3 within the paper master's reach
-  // [0, 2] m): q1 turns once per revolution, winding number 1. The path is checked over one
-  // revolution, and evaluate shifts q1 by 2 pi per revolution. A 10^7 s run (3.2 million
-  // revolutions) at the check spacing of a 1 ms run would need 10^10 samples; checked over
-  // the whole run at most 10^7, 1 s apart, which is 1/3 of a revolution: q1 would jump.
+  // [0, 2] m): q1 turns once per revolution, winding number 1. The path is tabled over one
+  // revolution, and evaluate shifts q1 by 2 pi per revolution, over a 10^7 s run (3.2 million
+  // revolutions).
   CirclePath path;
   path.center = {0.0, 0.0};
   path.radius = 1.3;
   path.omega = 2.0;
   path.phase = 0.0;
   const double period = std::numbers::pi;
-  const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 1e7, 1e-3);
+  const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 1e7);
   for (double start : {0.0, 12.345, 1e5 + 0.7, 9.99e6}) {
     SCOPED_TRACE(start);
     double previous = trajectory.evaluate(start).joints.q[0];
@@ -112,14 +116,14 @@ TEST(Circle, StillFootIsOnePointHoweverLongTheRun) {
   CirclePath path = paper_path();
   path.omega = 0.0;
   const LegModel leg = LegModel::from_physical(test::paper_master());
-  const CircleTrajectory trajectory(path, leg, 1e9, 1e-3);
+  const CircleTrajectory trajectory(path, leg, 1e9);
   const DesiredState a = trajectory.evaluate(0.0), b = trajectory.evaluate(7.3e8);
   EXPECT_EQ(a.joints.q, b.joints.q);
   EXPECT_NEAR(a.foot[0], 0.9, 1e-15);
   EXPECT_EQ(b.joints.dq, Vector2::Zero());
   EXPECT_NEAR((forward_kinematics(leg, b.joints.q) - b.foot).norm(), 0.0, 1e-12);
   path.center = {2.5, 0.0};  // the still point out of reach
-  EXPECT_THROW((void)CircleTrajectory(path, leg, 1e9, 1e-3), PathError);
+  EXPECT_THROW((void)CircleTrajectory(path, leg, 1e9), PathError);
 }
 
 TEST(Circle, UnreachablePathIsRefusedWithItsTimeAndPoint) {
@@ -127,7 +131,7 @@ TEST(Circle, UnreachablePathIsRefusedWithItsTimeAndPoint) {
   path.center = {0.5, -1.5};  // reaches (0.5, -1.9) at omega t + phase = pi/2, distance 1.96 < 2
   path.radius = 0.7;          // now (0.5, -2.2): out of reach
   try {
-    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0);
     FAIL() << "accepted an unreachable path";
   } catch (const PathError& error) {
     EXPECT_GT((error.point() - path.center).norm(), 0.69);
@@ -144,7 +148,7 @@ TEST(Circle, PathThroughTheStraightKneeIsRefusedAsSingular) {
   path.radius = 0.4;                           // touches (0, -2.0) = l1 + l2: straight knee
   path.phase = -std::numbers::pi / 2.0 + 0.3;  // not at the start
   try {
-    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0, 1e-3);
+    const CircleTrajectory trajectory(path, LegModel::from_physical(test::paper_master()), 15.0);
     FAIL() << "accepted a singular path";
   } catch (const PathError& error) {
     const std::string message = error.what();
@@ -167,7 +171,7 @@ TEST(Circle, PathTableMatchesTheInverseKinematics) {
   for (CirclePath path : {paper_path(), near_straight}) {
     for (int knee : {1, -1}) {
       path.knee = knee;
-      const CircleTrajectory trajectory(path, leg, 25.0, 1e-3);
+      const CircleTrajectory trajectory(path, leg, 25.0);
       ASSERT_TRUE(trajectory.has_table());
       EXPECT_GE(trajectory.table_intervals(), 1024u);
       EXPECT_LE(trajectory.table_error().q, CircleTrajectory::kTableAngleTolerance);
@@ -196,7 +200,7 @@ TEST(Circle, PathTableMatchesTheInverseKinematics) {
 
 TEST(Circle, RunShorterThanARevolutionIsTabledOverItsDuration) {
   const LegModel leg = LegModel::from_physical(test::paper_master());
-  const CircleTrajectory trajectory(paper_path(), leg, 3.0, 1e-3);  // period 10 s
+  const CircleTrajectory trajectory(paper_path(), leg, 3.0);  // period 10 s
   ASSERT_TRUE(trajectory.has_table());
   EXPECT_LE(trajectory.table_intervals(), 1024u);
   for (double t : {0.0, 1.234, 2.999, 3.0}) {
@@ -204,6 +208,145 @@ TEST(Circle, RunShorterThanARevolutionIsTabledOverItsDuration) {
   }
   // Past the duration (outside the table) the inverse kinematics itself.
   EXPECT_EQ(trajectory.evaluate(3.5).joints.q, trajectory.exact_evaluate(3.5).joints.q);
+}
+
+/// A random circle and leg: the hip inside or outside the circle, some paths out of reach or
+/// through a singularity, either direction and knee, runs shorter and longer than a revolution.
+struct RandomCircle {
+  CirclePath path;
+  LegModel leg = LegModel::from_physical(test::paper_master());
+  double duration = 0.0;
+  double singularity_threshold = kDefaultSingularityThreshold;  ///< or a wide 0.5, |sin q2|
+};
+
+RandomCircle random_circle(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  RandomCircle c;
+  PhysicalLegParameters leg = test::random_leg(rng);
+  c.leg = LegModel::from_physical(leg);
+  const double reach = leg.l1 + leg.l2;
+  c.path.radius = (0.05 + 0.5 * unit(rng)) * reach;
+  c.path.center = test::random_vector(rng, 0.7 * reach);
+  c.path.omega = (unit(rng) < 0.5 ? -1.0 : 1.0) * (0.2 + 5.0 * unit(rng));
+  c.path.phase = 2.0 * std::numbers::pi * unit(rng) - std::numbers::pi;
+  c.path.knee = unit(rng) < 0.5 ? 1 : -1;
+  c.duration = (0.2 + 2.0 * unit(rng)) * c.path.period();
+  // A wide threshold in a third of the paths: a path that stays within reach passes the default
+  // one's band (|D| > 0.9999995) too rarely.
+  if (unit(rng) < 1.0 / 3.0) c.singularity_threshold = 0.5;
+  return c;
+}
+
+/// The first of n + 1 evenly spaced times in [from, to] at which the inverse kinematics refuses
+/// the path's point (only_unreachable: as out of reach), if there is one.
+std::optional<double> first_sampled_refusal(const RandomCircle& c, double from, double to, int n,
+                                            bool only_unreachable) {
+  for (int k = 0; k <= n; ++k) {
+    const double t = from + (to - from) * k / n;
+    Vector2 x, dx, ddx;
+    c.path.foot(t, x, dx, ddx);
+    const InverseKinematicsStatus status =
+        inverse_kinematics(c.leg, x, c.path.knee, c.singularity_threshold).status;
+    if (status == InverseKinematicsStatus::unreachable ||
+        (!only_unreachable && status == InverseKinematicsStatus::singular)) {
+      return t;
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(Circle, PathCheckAgreesWithTheInverseKinematicsAtEveryPointOfRandomPaths) {
+  // The closed-form check against the inverse kinematics itself at 20001 points of the checked
+  // span (one revolution at most). An accepted path has no refused point. A path with a point
+  // out of reach is refused for that, at the first such point (to a sampling step), or at an
+  // excursion between two points, found by sampling the step after the time named; a path
+  // within reach that passes a singularity is refused for it in the same way.
+  std::mt19937 rng(20261214);
+  int accepted = 0, unreachable = 0, singular = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const RandomCircle c = random_circle(rng);
+    SCOPED_TRACE(::testing::Message()
+                 << "trial " << trial << ": center (" << c.path.center.transpose() << "), radius "
+                 << c.path.radius << ", omega " << c.path.omega << ", threshold " << c.singularity_threshold);
+    const double span = std::min(c.duration, c.path.period());
+    const int n = 20000;
+    const double step = span / n;
+    std::optional<PathError> refusal;
+    try {
+      CircleTrajectory::check_path(c.path, c.leg, c.duration, c.singularity_threshold);
+    } catch (const PathError& error) {
+      refusal = error;
+    }
+    if (!refusal) {
+      const auto sampled = first_sampled_refusal(c, 0.0, span, n, false);
+      EXPECT_FALSE(sampled) << "accepted, but the point at t = " << *sampled << " is refused";
+      ++accepted;
+      continue;
+    }
+    const double t = refusal->time();
+    ASSERT_GE(t, 0.0);
+    ASSERT_LE(t, span * (1.0 + 1e-12));
+    Vector2 x, dx, ddx;
+    c.path.foot(t, x, dx, ddx);
+    EXPECT_NEAR((refusal->point() - x).norm(), 0.0, 1e-12);
+    const std::string message = refusal->what();
+    const bool out_of_reach = message.find("out of the master leg's reach") != std::string::npos;
+    EXPECT_NE(out_of_reach, message.find("singularity") != std::string::npos) << message;
+    (out_of_reach ? unreachable : singular) += 1;
+    const auto sampled = first_sampled_refusal(c, 0.0, span, n, out_of_reach);
+    if (!out_of_reach) {
+      EXPECT_FALSE(first_sampled_refusal(c, 0.0, span, n, true)) << message;
+    }
+    // None before the time named, one right after it.
+    if (sampled) {
+      EXPECT_GE(*sampled, t - step) << message;
+    }
+    const bool refused_after = (sampled && *sampled <= t + step) ||
+                               first_sampled_refusal(c, t, std::min(t + step, span), 20000, out_of_reach);
+    EXPECT_TRUE(refused_after) << message;
+  }
+  // The random paths cover every outcome.
+  EXPECT_GT(accepted, 50);
+  EXPECT_GT(unreachable, 50);
+  EXPECT_GT(singular, 5);
+}
+
+TEST(Circle, ThighAngleOfRandomPathsIsTheUnwrappedInverseKinematics) {
+  // q1 against an independent unwrapping: the principal value of the inverse kinematics at
+  // steps of 1/4000 of a revolution, each moved by whole turns next to the one before, from
+  // the principal value at t = 0. Paths round the hip and beside it, over 2.5 revolutions.
+  std::mt19937 rng(7);
+  int round_the_hip = 0, beside = 0;
+  for (int trial = 0; trial < 3000 && (round_the_hip < 20 || beside < 20); ++trial) {
+    RandomCircle c = random_circle(rng);
+    c.duration = 2.5 * c.path.period();
+    std::optional<CircleTrajectory> trajectory;
+    try {
+      trajectory.emplace(c.path, c.leg, c.duration, c.singularity_threshold);
+    } catch (const PathError&) {
+      continue;
+    }
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << ": center (" << c.path.center.transpose()
+                                      << "), radius " << c.path.radius << ", omega " << c.path.omega);
+    (c.path.center.norm() < c.path.radius ? round_the_hip : beside) += 1;
+    const double step = c.path.period() / 4000.0;
+    double unwrapped = 0.0;
+    double largest_difference = 0.0;
+    for (int k = 0; k <= 10000; ++k) {
+      const double t = k * step;
+      Vector2 x, dx, ddx;
+      c.path.foot(t, x, dx, ddx);
+      const double principal = inverse_kinematics(c.leg, x, c.path.knee, 0.0).q[0];
+      const double turn = 2.0 * std::numbers::pi;
+      unwrapped = k == 0 ? principal : principal + turn * std::round((unwrapped - principal) / turn);
+      for (const DesiredState& d : {trajectory->evaluate(t), trajectory->exact_evaluate(t)}) {
+        largest_difference = std::max(largest_difference, std::abs(d.joints.q[0] - unwrapped));
+      }
+    }
+    EXPECT_LT(largest_difference, 1e-9);
+  }
+  EXPECT_GE(round_the_hip, 20);
+  EXPECT_GE(beside, 20);
 }
 
 }  // namespace

@@ -39,15 +39,23 @@ class PathError : public std::invalid_argument {
 };
 
 /// The circle in joint space for one leg over [0, duration]: q_d by inverse kinematics
-/// with q1 unwrapped along the path, dq_d = J^-1 dx_d, ddq_d = J^-1 (ddx_d - dJ dq_d)
-/// (MODEL.md, "Kinematics"). The constructor checks the whole path and throws PathError at
-/// the first unreachable or singular point; the path being periodic, a run longer than one
-/// revolution is checked over its first.
+/// with q1 continuous along the path, dq_d = J^-1 dx_d, ddq_d = J^-1 (ddx_d - dJ dq_d)
+/// (MODEL.md, "Kinematics"). The constructor checks the whole path (check_path) and throws
+/// PathError if the leg cannot follow it.
 class CircleTrajectory {
  public:
-  /// `check_spacing` is the largest time between two checked points, s.
-  CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration, double check_spacing,
+  CircleTrajectory(const CirclePath& path, const LegModel& leg, double duration,
                    double singularity_threshold = kDefaultSingularityThreshold);
+
+  /// Throws PathError if the foot path over [0, duration] leaves the leg's reach (|D| > 1,
+  /// MODEL.md) or comes within `singularity_threshold` of a knee singularity (|sin q2| below
+  /// it), naming the first time it does, the point there and the worst point after it. Exact,
+  /// not sampled: on a circle the foot's squared distance from the hip is
+  /// |center|^2 + radius^2 - 2 radius |center| cos(omega t + phase - angle of center), and D
+  /// (so |sin q2|) is a function of it, so the first time each bound is crossed is an arccosine.
+  /// A run longer than one revolution goes round the same circle again, so it is checked over one.
+  static void check_path(const CirclePath& path, const LegModel& leg, double duration,
+                         double singularity_threshold = kDefaultSingularityThreshold);
 
   /// The desired state at t in [0, duration] (clamped outside it for the unwrapping): from the
   /// path table (below) where it holds, else by inverse kinematics (exact_evaluate).
@@ -76,12 +84,19 @@ class CircleTrajectory {
  private:
   CirclePath path_;
   LegModel leg_;
-  double checked_span_;               // min(duration, period), 0 for omega = 0: the span checked, s
-  double sample_spacing_;             // s
-  double inverse_spacing_;            // 1 / sample_spacing_ (0 for an empty span)
-  std::vector<double> unwrapped_q1_;  // q1 at t = k sample_spacing, continuous along the path
-  bool revolves_ = false;             // the run is longer than one revolution
-  double winding_shift_ = 0.0;        // q1's gain over one revolution (2 pi w), rad
+  double checked_span_;         // min(duration, period), 0 for omega = 0: the span checked and tabled, s
+  bool revolves_ = false;       // the run is longer than one revolution
+  double winding_shift_ = 0.0;  // q1's gain over one revolution (2 pi w), rad
+  // q1 is made continuous along the path without sampling it: q1 = (the foot's angle about the
+  // hip) - atan2(l2 s2, l1 + l2 c2), where the second angle stays within (0, pi) (knee +1) or
+  // (-pi, 0) (knee -1) as s2 keeps its sign on a checked path, and the foot's angle is
+  // continuous in closed form (foot_angle). It turns once per revolution if the hip is inside
+  // the circle (winding number 1), else not at all.
+  bool hip_inside_ = false;    // |center| < radius
+  double center_angle_ = 0.0;  // atan2 of the center, rad
+  double q1_offset_ = 0.0;     // a multiple of 2 pi: q1(0) is the principal value (in [-pi, pi])
+  /// The foot's angle about the hip at `foot` = x_d(t), continuous in t, rad.
+  [[nodiscard]] double foot_angle(double t, const Vector2& foot) const noexcept;
 
   // The path table. The desired state is a function of time alone, and the same one in every
   // right-hand side, output row and run of a sweep: evaluating it (a sine, a cosine, two atan2,
