@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <ostream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -153,7 +154,7 @@ Reference read_reference(const std::filesystem::path& timeseries_csv) {
   return reference;
 }
 
-ErrorSummary compare_with_reference(const std::vector<OutputRow>& rows, double output_dt,
+ErrorSummary compare_with_reference(std::span<const OutputRow> rows, double output_dt,
                                     const Reference& reference) {
   ErrorSummary error;
   for (std::size_t i = 0; i < reference.t.size(); ++i) {
@@ -262,7 +263,7 @@ MasterHistory history_through(const RowStates& states) {
 void time_rows(const Scenario& scenario, const MasterTrajectory& trajectory, const RowStates& states,
                int repetitions, ScenarioComparison& comparison) {
   const MasterHistory history = history_through(states);
-  std::vector<OutputRow> rows(states.size());
+  OutputRows rows(states.size());
   std::vector<double> wall, row_cpu, row_with_bounds_cpu, rhs_cpu, jacobian_cpu;
   const double n = static_cast<double>(states.size());
   ClosedLoopState sink = ClosedLoopState::Zero();

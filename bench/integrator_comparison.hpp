@@ -14,6 +14,7 @@
 #include <functional>
 #include <iosfwd>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,7 +38,7 @@ struct MethodRun {
   /// At the scenario's output times (output_times()), from the method's dense output, made by
   /// ClosedLoop::observe like simulate()'s rows, for every method without the regressor bounds
   /// (SimulationOptions::regressor_bounds = false): SCENARIO.md's rows.
-  std::vector<OutputRow> rows;
+  OutputRows rows;
   long rhs_evaluations = 0;       ///< calls of ClosedLoop::operator()
   long jacobian_evaluations = 0;  ///< calls of ClosedLoop::jacobian (0: the method uses none)
   long steps = 0;                 ///< accepted steps
@@ -122,7 +123,7 @@ struct ErrorSummary {
 };
 /// Compares `rows` (at output_dt) with the reference at the reference's times; throws
 /// std::invalid_argument when a reference time is not one of the rows' times.
-[[nodiscard]] ErrorSummary compare_with_reference(const std::vector<OutputRow>& rows, double output_dt,
+[[nodiscard]] ErrorSummary compare_with_reference(std::span<const OutputRow> rows, double output_dt,
                                                   const Reference& reference);
 
 /// A set of tolerances every adaptive method runs at.

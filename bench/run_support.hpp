@@ -33,10 +33,8 @@ namespace legsync::bench {
 /// output time a step reaches, ClosedLoop::observe at the step's dense output.
 class RowRecorder {
  public:
-  RowRecorder(const Scenario& scenario, ClosedLoop& loop, std::vector<OutputRow>& rows)
-      : times_(output_times(scenario.simulation.duration, scenario.simulation.output_dt)),
-        loop_(loop),
-        rows_(rows) {
+  RowRecorder(const Scenario& scenario, ClosedLoop& loop, OutputRows& rows)
+      : times_(scenario.simulation.duration, scenario.simulation.output_dt), loop_(loop), rows_(rows) {
     rows_.reserve(times_.size());
     loop_.track_regressor_bounds(false);  // as the legsync methods' runs (MethodRun::rows)
   }
@@ -56,10 +54,10 @@ class RowRecorder {
   }
 
  private:
-  std::vector<double> times_;
+  OutputTimeGrid times_;
   std::size_t next_ = 0;
   ClosedLoop& loop_;
-  std::vector<OutputRow>& rows_;
+  OutputRows& rows_;
 };
 
 /// The quartic through a solver's dense output at t0 + theta h, theta = 0, 1/4, 1/2, 3/4, 1, in

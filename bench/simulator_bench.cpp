@@ -105,7 +105,7 @@ BENCHMARK(paper_trajectory_build)->Unit(benchmark::kMicrosecond);
 /// Writing the paper run's 15001 rows (its own dopri5 run) into a new file, as `legsync run` does
 /// (it removes an earlier run's results first; the removal is not timed): timeseries.csv
 /// (shortest round-trip decimals) and timeseries.npy (the doubles).
-using TimeseriesWriter = void (*)(const std::filesystem::path&, const std::vector<OutputRow>&);
+using TimeseriesWriter = void (*)(const std::filesystem::path&, std::span<const OutputRow>);
 void timeseries_write(benchmark::State& state, TimeseriesWriter write, const char* file_name) {
   static const SimulationResult run = simulate(paper_scenario());
   const std::filesystem::path file = std::filesystem::temp_directory_path() /

@@ -94,7 +94,7 @@ py::dict run(const py::object& scenario_argument, const Overrides& overrides) {
     const RunMetrics metrics = compute_metrics(run.result.rows, scenario.sync_tolerance);
     run.summary_json = format_summary_json(scenario, run.result, metrics);
   }
-  const std::vector<OutputRow>& rows = run.result.rows;
+  const OutputRows& rows = run.result.rows;
   const auto n = static_cast<py::ssize_t>(rows.size());
   std::vector<py::array_t<double>> arrays;
   std::vector<double*> data;

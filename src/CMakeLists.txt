@@ -34,6 +34,7 @@ add_library(legsync
   sim/closed_loop.cpp
   sim/closed_loop_jacobian.cpp
   sim/simulate.cpp
+  sim/large_page_allocator.cpp
   sim/sampled_simulation.cpp
   sim/sensitivity.cpp
   prosthesis/prosthesis_controller.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <memory>
+#include <span>
 #include <string_view>
 
 #include "legsync/io/atomic_file.hpp"
@@ -45,7 +46,7 @@ constexpr std::size_t kChunkChars = 256 * 1024;
 
 }  // namespace
 
-std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
+std::string format_timeseries_csv(std::span<const OutputRow> rows) {
   io_detail::check_rows_finite(rows, "timeseries.csv", true);
   std::string text = header_line();
   // About 20 characters per number: reserve once, so the formatting never reallocates.
@@ -55,7 +56,7 @@ std::string format_timeseries_csv(const std::vector<OutputRow>& rows) {
   return text;
 }
 
-void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows) {
+void write_timeseries_csv(const std::filesystem::path& path, std::span<const OutputRow> rows) {
   // One thread: on two cores shared with other work, a second formatting thread bought less
   // than the fresh memory it needed cost (docs/performance.md, "The CSV").
   // Before the file is opened: nothing is left behind.

@@ -24,7 +24,7 @@ std::vector<std::string_view> timeseries_files(TimeseriesFormat format) {
   return files;
 }
 
-void write_timeseries_files(const std::filesystem::path& folder, const std::vector<OutputRow>& rows,
+void write_timeseries_files(const std::filesystem::path& folder, std::span<const OutputRow> rows,
                             TimeseriesFormat format) {
   if (writes_csv(format)) write_timeseries_csv(folder / kTimeseriesFileNames[0], rows);
   if (writes_npy(format)) write_timeseries_npy(folder / kTimeseriesFileNames[1], rows);

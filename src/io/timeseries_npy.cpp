@@ -3,6 +3,7 @@
 #include <bit>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -52,7 +53,7 @@ std::string timeseries_npy_header(std::size_t rows) {
   return header + dictionary;
 }
 
-void write_timeseries_npy(const std::filesystem::path& path, const std::vector<OutputRow>& rows) {
+void write_timeseries_npy(const std::filesystem::path& path, std::span<const OutputRow> rows) {
   io_detail::check_rows_finite(rows, "timeseries.npy", false);  // before the file is opened
   AtomicFileWriter file(path);
   file.write(timeseries_npy_header(rows.size()));

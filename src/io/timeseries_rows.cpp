@@ -1,13 +1,14 @@
 #include "timeseries_rows.hpp"
 
 #include <cmath>
+#include <span>
 #include <sstream>
 
 #include "legsync/io/atomic_file.hpp"
 
 namespace legsync::io_detail {
 
-void check_rows_finite(const std::vector<OutputRow>& rows, std::string_view file, bool csv_line) {
+void check_rows_finite(std::span<const OutputRow> rows, std::string_view file, bool csv_line) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto values = row_values(rows[i]);
     for (std::size_t c = 0; c < values.size(); ++c) {

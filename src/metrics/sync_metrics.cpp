@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace legsync {
 
@@ -20,7 +21,7 @@ double amplitude_tolerance(std::span<const double> signal, double fraction) {
   return fraction * 0.5 * (*high - *low);
 }
 
-RunMetrics compute_metrics(const std::vector<OutputRow>& rows, double sync_tolerance) {
+RunMetrics compute_metrics(std::span<const OutputRow> rows, double sync_tolerance) {
   RunMetrics m;
   const std::size_t n = rows.size();
   std::vector<double> time(n), reference(n), error(n);

@@ -19,6 +19,7 @@
 #include <limits>
 #include <locale>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <tuple>
@@ -115,8 +116,7 @@ class DataText {
 
 /// The rows with t <= t_end, at most about max_points of them evenly strided, the last one
 /// always kept so a curve ends where the data end.
-std::vector<std::size_t> plotted_rows(const std::vector<OutputRow>& rows, double t_end,
-                                      std::size_t max_points) {
+std::vector<std::size_t> plotted_rows(std::span<const OutputRow> rows, double t_end, std::size_t max_points) {
   const auto end = std::upper_bound(rows.begin(), rows.end(), t_end,
                                     [](double t, const OutputRow& row) { return t < row.t; });
   const auto count = static_cast<std::size_t>(end - rows.begin());
@@ -213,7 +213,7 @@ struct LegPanel {
 };
 
 /// The rows of the intermediate postures, evenly spread between the first and the last.
-std::array<std::size_t, kIntermediatePostures> intermediate_rows(const std::vector<OutputRow>& rows) {
+std::array<std::size_t, kIntermediatePostures> intermediate_rows(std::span<const OutputRow> rows) {
   std::array<std::size_t, kIntermediatePostures> indices{};
   const std::size_t last = rows.size() - 1;
   for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -226,7 +226,7 @@ std::array<std::size_t, kIntermediatePostures> intermediate_rows(const std::vect
 /// 3 the start posture, 4 the intermediate postures, 5 the final posture, 6 the times of the
 /// intermediate postures (x, y, text) beside their feet. Extends the bounding box
 /// [box_min, box_max] with every point.
-void write_leg_data(const LegPanel& panel, const std::vector<OutputRow>& rows, bool is_master,
+void write_leg_data(const LegPanel& panel, std::span<const OutputRow> rows, bool is_master,
                     const Vector2& path_center, Vector2& box_min, Vector2& box_max) {
   DataText data;
   const auto include = [&](const Vector2& p) {
@@ -287,7 +287,7 @@ void write_leg_data(const LegPanel& panel, const std::vector<OutputRow>& rows, b
 std::string figure3_script(const Scenario& scenario, const SimulationResult& result,
                            const FigureOptions& options, const std::filesystem::path& png,
                            const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   std::array<LegPanel, 2> panels = {
       LegPanel{"Master leg (natural)", "m", &scenario.master.leg, kMasterColour, kMasterPastelColour,
                rows.front().qm, rows.front().qd, "path start q_d(0)", "desired foot path x_d",
@@ -388,7 +388,7 @@ std::string figure3_script(const Scenario& scenario, const SimulationResult& res
 std::string figure4_script(const Scenario& scenario, const SimulationResult& result,
                            const FigureOptions& options, const std::filesystem::path& png,
                            const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   const double t_end = rows.back().t;
   const double zoom_end = std::min(std::max(kJointOneZoom, kJointTwoZoom), t_end);
   const std::filesystem::path whole = work / "figure4_whole.dat";
@@ -463,7 +463,7 @@ struct TorqueRange {
   std::string note;
 };
 
-TorqueRange torque_range(const std::vector<OutputRow>& rows, double end) {
+TorqueRange torque_range(std::span<const OutputRow> rows, double end) {
   // The quantile leaves off at most this fraction of the samples at each end.
   constexpr double kOffScaleFraction = 0.005;
   constexpr double kMargin = 0.15;
@@ -525,7 +525,7 @@ std::string sync_time_text(const std::optional<double>& time) {
 std::string figure5_script(const Scenario& scenario, const SimulationResult& result,
                            const FigureOptions& options, const std::filesystem::path& png,
                            const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   const double t_end = rows.back().t;
   const double zoom_end = std::min(kTorqueZoom, t_end);
   const std::filesystem::path whole = work / "figure5_whole.dat";
@@ -640,7 +640,7 @@ constexpr double kDegrees = 180.0 / 3.14159265358979323846;
 std::string gait_joints_script(const Scenario& scenario, const SimulationResult& result,
                                const FigureOptions& options, const std::filesystem::path& png,
                                const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   const std::filesystem::path data_path = work / "gait_joints.dat";
   DataText data;  // 1 t, 2-3 qm, 4-5 qs, 6-7 qrs, 8-9 other leg (degrees)
   for (const std::size_t i : plotted_rows(rows, rows.back().t, kMaxPointsPerCurve)) {
@@ -677,7 +677,7 @@ std::string gait_joints_script(const Scenario& scenario, const SimulationResult&
 std::string gait_cycle_script(const Scenario& scenario, const SimulationResult& result,
                               const FigureOptions& options, const std::filesystem::path& png,
                               const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   const std::filesystem::path data_path = work / "gait_cycle.dat";
   DataText data;  // 1 cycle %, 2-3 qs, 4-5 other leg, 6-7 qrs (degrees); a break at each wrap
   double previous_phase = -1.0;
@@ -717,7 +717,7 @@ std::string gait_cycle_script(const Scenario& scenario, const SimulationResult& 
 std::string gait_sync_script(const Scenario& scenario, const SimulationResult& result,
                              const FigureOptions& options, const std::filesystem::path& png,
                              const std::filesystem::path& work) {
-  const std::vector<OutputRow>& rows = result.rows;
+  const OutputRows& rows = result.rows;
   const std::filesystem::path data_path = work / "gait_sync.dat";
   DataText data;  // 1 t, 2 period, 3 trusted, 4-5 es, 6-7 other - slave (degrees), 8 safe
   for (const std::size_t i : plotted_rows(rows, rows.back().t, kMaxPointsPerCurve)) {

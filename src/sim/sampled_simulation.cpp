@@ -45,7 +45,7 @@ SimulationResult simulate_sampled(const Scenario& scenario, const SimulationOpti
   const long samples = fixed_step_count(duration, sample_interval);
   result.delay = scenario.delay();
 
-  const std::vector<double> times = output_times(duration, sim.output_dt);
+  const OutputTimeGrid times(duration, sim.output_dt);
   result.rows.reserve(times.size());
   result.gait.reserve(times.size());
   std::size_t next_row = 0;

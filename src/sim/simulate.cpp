@@ -68,12 +68,15 @@ void check_joint_errors(const OutputRow& row) {
   }
 }
 
+OutputTimeGrid::OutputTimeGrid(double duration, double output_dt) noexcept
+    : intervals_(static_cast<std::size_t>(fixed_step_count(duration, output_dt))),
+      duration_(duration),
+      output_dt_(output_dt) {}
+
 std::vector<double> output_times(double duration, double output_dt) {
-  const long intervals = fixed_step_count(duration, output_dt);
-  std::vector<double> times;
-  times.reserve(static_cast<std::size_t>(intervals) + 1);
-  for (long k = 0; k < intervals; ++k) times.push_back(static_cast<double>(k) * output_dt);
-  times.push_back(duration);
+  const OutputTimeGrid grid(duration, output_dt);
+  std::vector<double> times(grid.size());
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = grid[k];
   return times;
 }
 
@@ -124,7 +127,7 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   result.delay = loop.delay();
   const bool anti_phase = scenario.sync.mode == SyncMode::anti_phase;
 
-  const std::vector<double> times = output_times(duration, sim.output_dt);
+  const OutputTimeGrid times(duration, sim.output_dt);
   result.rows.reserve(times.size());
   std::size_t next_row = 0;
 

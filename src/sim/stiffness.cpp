@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -121,7 +122,7 @@ StiffnessReport stiffness_along_path(const Scenario& scenario, int points, bool 
   return analysis.report();
 }
 
-StiffnessReport stiffness_at_rows(const ClosedLoop& loop, const std::vector<OutputRow>& rows, int points,
+StiffnessReport stiffness_at_rows(const ClosedLoop& loop, std::span<const OutputRow> rows, int points,
                                   std::string where) {
   Analysis analysis(loop, std::move(where));
   const std::size_t stride =

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,10 +13,10 @@ namespace legsync {
 /// The CSV text: the header of kTimeseriesColumns, then one line per row, every number the
 /// shortest decimal that reads back to the same double (std::to_chars). A non-finite number
 /// is refused (OutputError naming its column, its row and t): no NaN reaches a result file.
-[[nodiscard]] std::string format_timeseries_csv(const std::vector<OutputRow>& rows);
+[[nodiscard]] std::string format_timeseries_csv(std::span<const OutputRow> rows);
 
 /// Writes format_timeseries_csv(rows) atomically to `path` (OutputError on failure, and
 /// nothing written for a non-finite number).
-void write_timeseries_csv(const std::filesystem::path& path, const std::vector<OutputRow>& rows);
+void write_timeseries_csv(const std::filesystem::path& path, std::span<const OutputRow> rows);
 
 }  // namespace legsync

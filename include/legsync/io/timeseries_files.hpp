@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -27,7 +28,7 @@ inline constexpr std::string_view kTimeseriesFileNames[] = {"timeseries.csv", "t
 [[nodiscard]] std::vector<std::string_view> timeseries_files(TimeseriesFormat format);
 
 /// Writes `format`'s files into `folder` (each atomically; OutputError as the writers say).
-void write_timeseries_files(const std::filesystem::path& folder, const std::vector<OutputRow>& rows,
+void write_timeseries_files(const std::filesystem::path& folder, std::span<const OutputRow> rows,
                             TimeseriesFormat format);
 
 }  // namespace legsync

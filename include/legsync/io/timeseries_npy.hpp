@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,6 @@ namespace legsync {
 /// the machine's byte order, exactly the values timeseries.csv holds (-0.0 as +0.0), so that
 /// `numpy.load(path)["qs1"]` is the CSV's column qs1. A non-finite number is refused before the
 /// file is opened (OutputError naming its column, its row and t); so is any write failure.
-void write_timeseries_npy(const std::filesystem::path& path, const std::vector<OutputRow>& rows);
+void write_timeseries_npy(const std::filesystem::path& path, std::span<const OutputRow> rows);
 
 }  // namespace legsync

@@ -30,6 +30,6 @@ struct RunMetrics {
 
 /// The measures of SCENARIO.md over the output rows; `sync_tolerance` is the fraction of
 /// each joint signal's amplitude (metrics.sync_tolerance).
-[[nodiscard]] RunMetrics compute_metrics(const std::vector<OutputRow>& rows, double sync_tolerance);
+[[nodiscard]] RunMetrics compute_metrics(std::span<const OutputRow> rows, double sync_tolerance);
 
 }  // namespace legsync

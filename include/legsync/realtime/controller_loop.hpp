@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "legsync/control/controller.hpp"
@@ -64,7 +65,7 @@ class ControllerLoop {
   /// The plant's state now: [q_m, dq_m, q_s, dq_s], rad and rad/s.
   [[nodiscard]] const ClosedLoopState& state() const noexcept { return x_; }
   /// One row per tick, timeseries.csv's (rows not yet logged hold zeros).
-  [[nodiscard]] const std::vector<OutputRow>& rows() const noexcept { return rows_; }
+  [[nodiscard]] std::span<const OutputRow> rows() const noexcept { return rows_; }
   /// Per tick: the master's and the slave's controller status.
   [[nodiscard]] const std::vector<std::array<ControllerStatus, 2>>& statuses() const noexcept {
     return statuses_;

@@ -3,8 +3,10 @@
 
 #include <array>
 #include <string_view>
+#include <vector>
 
 #include "legsync/model/dynamics.hpp"
+#include "legsync/sim/large_page_allocator.hpp"
 
 namespace legsync {
 
@@ -23,6 +25,11 @@ struct OutputRow {
   Vector2 foot_s;   ///< slave foot (xs, ys), m
   Vector2 qrs;      ///< the slave's reference joints, rad
 };
+
+/// A run's rows, one per output time. A paper run's are 3.2 MB, written once in order: in
+/// huge pages (LargePageAllocator), so that filling them is not mostly page faults. Functions
+/// that read rows take a std::span<const OutputRow>, which any contiguous rows convert to.
+using OutputRows = std::vector<OutputRow, LargePageAllocator<OutputRow>>;
 
 /// The columns of timeseries.csv, in the contract's order.
 inline constexpr std::array<std::string_view, 27> kTimeseriesColumns = {

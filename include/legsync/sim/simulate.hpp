@@ -39,7 +39,7 @@ struct RunEvent {
 };
 
 struct SimulationResult {
-  std::vector<OutputRow> rows;      ///< one per output time (output_times)
+  OutputRows rows;                  ///< one per output time (output_times)
   IntegratorStatistics statistics;  ///< accepted steps, rejections, rhs evaluations
   double wall_time_s = 0.0;         ///< the simulation itself (SCENARIO.md's wall_time_s)
   /// The calling thread's CPU time over the same span, s (CLOCK_THREAD_CPUTIME_ID): on a
@@ -82,7 +82,23 @@ void check_joint_errors(const OutputRow& row);
 inline constexpr long kMaxStepsPerRun = 50'000'000;
 
 /// The output times: 0, output_dt, 2 output_dt, ... and duration exactly as the last (when
-/// duration is not a whole multiple of output_dt, the last interval is shorter).
+/// duration is not a whole multiple of output_dt, the last interval is shorter), computed when
+/// asked rather than stored (a paper run's are 15001 doubles of fresh memory).
+class OutputTimeGrid {
+ public:
+  OutputTimeGrid(double duration, double output_dt) noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return intervals_ + 1; }
+  /// The k-th output time, s (k < size()).
+  [[nodiscard]] double operator[](std::size_t k) const noexcept {
+    return k < intervals_ ? static_cast<double>(k) * output_dt_ : duration_;
+  }
+
+ private:
+  std::size_t intervals_;
+  double duration_, output_dt_;
+};
+
+/// OutputTimeGrid's times, stored.
 [[nodiscard]] std::vector<double> output_times(double duration, double output_dt);
 
 /// Validates the scenario (ScenarioError), checks the path, and integrates the closed loop

@@ -2,6 +2,7 @@
 // integrator, or the period a sampled controller, may take before it goes unstable.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,7 @@ class ClosedLoop;
 
 /// At (up to `points`) of the states of `rows`, with the run's own closed loop (whose
 /// history must still hold the run's past, for anti-phase).
-[[nodiscard]] StiffnessReport stiffness_at_rows(const ClosedLoop& loop, const std::vector<OutputRow>& rows,
+[[nodiscard]] StiffnessReport stiffness_at_rows(const ClosedLoop& loop, std::span<const OutputRow> rows,
                                                 int points, std::string where);
 
 /// A warning when a controller sampled at `rate_hz` (zero-order hold) is slower than the
