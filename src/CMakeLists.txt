@@ -35,6 +35,7 @@ add_library(legsync
   sim/closed_loop_jacobian.cpp
   sim/simulate.cpp
   sim/large_page_allocator.cpp
+  sim/shared_trajectory.cpp
   sim/sampled_simulation.cpp
   sim/sensitivity.cpp
   prosthesis/prosthesis_controller.cpp

@@ -40,7 +40,7 @@ legsync_test(sim_tests sim/dormand_prince_test.cpp sim/runge_kutta4_test.cpp sim
                        sim/rosenbrock23_test.cpp sim/rodas4_test.cpp sim/stiffness_test.cpp
                        sim/recorded_run_test.cpp sim/sampled_simulation_test.cpp sim/divergence_test.cpp
                        sim/rosenbrock_matrix_test.cpp sim/rodas3_test.cpp sim/observe_test.cpp
-                       sim/large_page_allocator_test.cpp)
+                       sim/large_page_allocator_test.cpp sim/shared_trajectory_test.cpp)
 target_link_libraries(sim_tests PRIVATE nlohmann_json::nlohmann_json GTest::gmock)
 legsync_allocation_test(realtime_allocation_tests realtime/controller_loop_allocation_test.cpp)
 legsync_test(sensing_tests sensing/random_test.cpp sensing/sensor_test.cpp sensing/levant_differentiator_test.cpp

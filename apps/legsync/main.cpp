@@ -2,6 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "bench_command.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -11,6 +15,15 @@
 
 int main(int argc, char** argv) {
   using namespace legsync::cli;
+#if defined(__GLIBC__)
+  // Keep the memory the process has grown: no block of its own mapping below 64 MiB, no
+  // trimming of the heaps below 256 MiB free. A sweep's cases and the bench's repetitions
+  // allocate the same buffers again and again, and glibc's defaults return them to the system
+  // between cases, so that the next case pays a page fault per 4 KiB again (about 12 us on a
+  // virtual machine; docs/performance.md, "A run's setup and its first touch of memory").
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   CLI::App app{
       "legsync: a prosthetic leg (slave) synchronized with a natural leg (master), both planar "
       "two-link legs under sliding-mode control (Ramirez-Ramirez et al.). `legsync run` reproduces "

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "integrate_with.hpp"
 #include "legsync/prosthesis/prosthesis_controller.hpp"
 #include "legsync/sim/closed_loop.hpp"
 #include "legsync/sim/dormand_prince.hpp"
 #include "legsync/sim/run_clock.hpp"
+#include "shared_trajectory.hpp"
 
 namespace legsync {
 namespace {
@@ -26,7 +28,8 @@ std::string watchdog_message(const WatchdogEvent& event) {
 SimulationResult simulate_sampled(const Scenario& scenario, const SimulationOptions& options) {
   SimulationResult result;
   result.warnings = validate_settings(scenario);
-  const MasterTrajectory trajectory = make_trajectory(scenario);
+  const std::shared_ptr<const MasterTrajectory> shared = internal::shared_trajectory(scenario);
+  const MasterTrajectory& trajectory = *shared;
   const SampledControlSettings& sampled = *scenario.sampled;
   ProsthesisController prosthesis(scenario);
   std::optional<LegSensors> master_sensors, slave_sensors;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "legsync/sim/sampled_simulation.hpp"
 #include "legsync/sim/stiffness.hpp"
 #include "memoized_loop.hpp"
+#include "shared_trajectory.hpp"
 
 namespace legsync {
 namespace {
@@ -106,7 +108,8 @@ SimulationResult simulate(const Scenario& scenario, const SimulationOptions& opt
   if (scenario.sampled) return simulate_sampled(scenario, options);
   SimulationResult result;
   result.warnings = validate_settings(scenario);
-  const MasterTrajectory trajectory = make_trajectory(scenario);
+  const std::shared_ptr<const MasterTrajectory> shared = internal::shared_trajectory(scenario);
+  const MasterTrajectory& trajectory = *shared;
   if (scenario.simulation.integrator == IntegratorKind::rk4) {
     // A fixed step beyond the stability limit does not always blow up: the saturation keeps
     // the state bounded and the slave silently chatters. Say so before the run.
