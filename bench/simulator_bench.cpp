@@ -91,8 +91,9 @@ void closed_loop_observe(benchmark::State& state) {
 }
 BENCHMARK(closed_loop_observe);
 
-/// Building the paper scenario's master trajectory (make_trajectory: the path checked by
-/// inverse kinematics and its table built), which every run does before its clock starts.
+/// Building the paper scenario's master trajectory (make_trajectory: the path checked in closed
+/// form and its table built), which a run does before its clock starts (a sweep's cases that
+/// share the path share one).
 void paper_trajectory_build(benchmark::State& state) {
   const Scenario scenario = paper_scenario();
   for (auto _ : state) {

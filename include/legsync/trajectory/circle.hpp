@@ -57,8 +57,8 @@ class CircleTrajectory {
   static void check_path(const CirclePath& path, const LegModel& leg, double duration,
                          double singularity_threshold = kDefaultSingularityThreshold);
 
-  /// The desired state at t in [0, duration] (clamped outside it for the unwrapping): from the
-  /// path table (below) where it holds, else by inverse kinematics (exact_evaluate).
+  /// The desired state at t, checked in [0, duration]: from the path table (below) where it
+  /// holds, else by inverse kinematics (exact_evaluate).
   [[nodiscard]] DesiredState evaluate(double t) const noexcept;
   /// The desired state by the inverse kinematics of the circle itself (MODEL.md, "Kinematics").
   [[nodiscard]] DesiredState exact_evaluate(double t) const noexcept;
