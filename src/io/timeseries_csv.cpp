@@ -5,8 +5,11 @@
 #include <memory>
 #include <span>
 #include <string_view>
+#include <system_error>
+#include <thread>
 
 #include "legsync/io/atomic_file.hpp"
+#include "legsync/sim/large_page_allocator.hpp"
 #include "timeseries_rows.hpp"
 
 namespace legsync {
@@ -56,13 +59,40 @@ std::string format_timeseries_csv(std::span<const OutputRow> rows) {
   return text;
 }
 
-void write_timeseries_csv(const std::filesystem::path& path, std::span<const OutputRow> rows) {
-  // One thread: on two cores shared with other work, a second formatting thread bought less
-  // than the fresh memory it needed cost (docs/performance.md, "The CSV").
-  // Before the file is opened: nothing is left behind.
-  io_detail::check_rows_finite(rows, "timeseries.csv", true);
-  AtomicFileWriter file(path);
-  file.write(header_line());
+namespace {
+
+/// Below this many rows the file is formatted on one thread: a thread's start (tens of us) and
+/// its text's memory would cost more than the half of the formatting it takes over.
+constexpr std::size_t kTwoThreadRows = 2048;
+
+/// Text for `rows` lines in memory of LargePageAllocator, at least one huge page of it: a page
+/// fault per 2 MiB, where 4 KiB pages would fault 500 times (about 6 ms on this project's
+/// virtual machines, more than a second thread saves on a small file).
+class RowsText {
+ public:
+  explicit RowsText(std::size_t rows)
+      : capacity_(std::max(rows * kMaxLineChars, memory_detail::kHugePageBytes)),
+        begin_(LargePageAllocator<char>().allocate(capacity_)),
+        end_(begin_) {}
+  RowsText(const RowsText&) = delete;
+  RowsText& operator=(const RowsText&) = delete;
+  ~RowsText() { LargePageAllocator<char>().deallocate(begin_, capacity_); }
+
+  void format(std::span<const OutputRow> rows) noexcept {
+    for (const OutputRow& row : rows) end_ = format_row(row, end_);
+  }
+  [[nodiscard]] std::string_view text() const noexcept {
+    return {begin_, static_cast<std::size_t>(end_ - begin_)};
+  }
+
+ private:
+  std::size_t capacity_;
+  char* begin_;
+  char* end_;
+};
+
+/// Formats `rows` a chunk at a time into one buffer that stays in cache, and writes each chunk.
+void write_rows(AtomicFileWriter& file, std::span<const OutputRow> rows) {
   const std::unique_ptr<char[]> chunk(new char[kChunkChars]);
   char* out = chunk.get();
   for (const OutputRow& row : rows) {
@@ -73,6 +103,36 @@ void write_timeseries_csv(const std::filesystem::path& path, std::span<const Out
     out = format_row(row, out);
   }
   file.write(std::string_view(chunk.get(), static_cast<std::size_t>(out - chunk.get())));
+}
+
+}  // namespace
+
+void write_timeseries_csv(const std::filesystem::path& path, std::span<const OutputRow> rows) {
+  // Before the file is opened: nothing is left behind.
+  io_detail::check_rows_finite(rows, "timeseries.csv", true);
+  AtomicFileWriter file(path);
+  file.write(header_line());
+  if (rows.size() < kTwoThreadRows || std::thread::hardware_concurrency() < 2) {
+    write_rows(file, rows);
+    file.commit();
+    return;
+  }
+  // The formatting is the file's cost (docs/performance.md, "The CSV"): a second thread formats
+  // the later half into memory while this one formats and writes the first, then it is written.
+  const std::size_t split = rows.size() / 2;
+  const std::span<const OutputRow> later = rows.subspan(split);
+  RowsText later_text(later.size());
+  {
+    std::jthread helper;  // joined before later_text is read or freed, also when a write throws
+    try {
+      helper = std::jthread([&later_text, later] { later_text.format(later); });
+    } catch (const std::system_error&) {
+      // No thread to be had (a process at its limit): the same text, on this one.
+    }
+    write_rows(file, rows.first(split));
+    if (!helper.joinable()) later_text.format(later);
+  }
+  file.write(later_text.text());
   file.commit();
 }
 

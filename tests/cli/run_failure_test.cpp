@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "legsync/io/csv_table.hpp"
 #include "legsync/io/scenario_reader.hpp"
 
 namespace legsync {
@@ -200,20 +201,26 @@ TEST_F(RunFailureTest, OutputFolderThatCannotBeWrittenIsAnError) {
 }
 
 TEST_F(RunFailureTest, FullDiskFailsClearlyAndLeavesNoResult) {
-  // 1 s of the paper: 1001 rows, about 400 kB of timeseries.csv; files may hold 64 kB.
-  const fs::path file = scenario(paper_with_duration("1.0"));
-  const CliResult r = legsync_with_file_size_limit(
-      {"run", "--no-figures", file.string(), "--out", (dir_ / "out").string()}, 64 * 1024);
-  EXPECT_EQ(r.status, kExitRunFailed) << r.output;
-  EXPECT_CONTAINS(r.output, "cannot write the results");
-  EXPECT_CONTAINS(r.output, (dir_ / "out" / "timeseries.csv").string() + ": File too large");
-  EXPECT_CONTAINS(r.output, "65536 of ");
-  expect_nothing_left();
+  // 3 s of the paper: 3001 rows, about 1.2 MB of timeseries.csv, its later half formatted on a
+  // second thread (from 2048 rows). Files may hold 64 kB (the disk is full in the first half's
+  // writes, while the second thread formats) or 900 kB (full in the later half's write).
+  const fs::path file = scenario(paper_with_duration("3.0"));
+  for (const std::size_t limit : {std::size_t{64} * 1024, std::size_t{900} * 1024}) {
+    SCOPED_TRACE("file size limit " + std::to_string(limit));
+    const CliResult r = legsync_with_file_size_limit(
+        {"run", "--no-figures", file.string(), "--out", (dir_ / "out").string()}, limit);
+    EXPECT_EQ(r.status, kExitRunFailed) << r.output;
+    EXPECT_CONTAINS(r.output, "cannot write the results");
+    EXPECT_CONTAINS(r.output, (dir_ / "out" / "timeseries.csv").string() + ": File too large");
+    EXPECT_CONTAINS(r.output, std::to_string(limit) + " of ");
+    expect_nothing_left();
+  }
   // With room for the files the same run succeeds: the limit was the only cause.
   const CliResult ok = legsync_with_file_size_limit(
       {"run", "--no-figures", file.string(), "--out", (dir_ / "out").string()}, 16 * 1024 * 1024);
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(read_csv_table(dir_ / "out" / "timeseries.csv").rows(), 3001u);
 }
 
 TEST_F(RunFailureTest, FullDiskWritingTheNpyFailsClearlyAndLeavesNoResult) {

@@ -14,6 +14,7 @@
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/gait_csv.hpp"
+#include "test_rows.hpp"
 
 namespace legsync {
 namespace {
@@ -26,17 +27,7 @@ TEST(TimeseriesCsv, HeaderIsTheContractsColumns) {
 }
 
 TEST(TimeseriesCsv, DoublesRoundTripExactly) {
-  std::mt19937_64 rng(1);
-  std::uniform_real_distribution<double> value(-1e3, 1e3);
-  std::vector<OutputRow> rows(200);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    OutputRow& r = rows[i];
-    r.t = 0.001 * static_cast<double>(i);
-    for (Vector2* v : {&r.qd, &r.qm, &r.dqm, &r.qs, &r.dqs, &r.tau_m, &r.tau_s, &r.em, &r.es, &r.foot_d,
-                       &r.foot_m, &r.foot_s, &r.qrs}) {
-      *v = {value(rng), value(rng) * 1e-9};
-    }
-  }
+  std::vector<OutputRow> rows = test::random_rows(200, 1);
   rows[3].qm[0] = std::numeric_limits<double>::denorm_min();
   rows[4].qm[0] = std::numeric_limits<double>::max();
   rows[5].qm[0] = -0.0;
@@ -60,15 +51,9 @@ TEST(TimeseriesCsv, TheFileIsTheFormattedTextAcrossChunks) {
   // number as std::to_chars writes it (shortest round trip, "-0" as "0").
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> value(-10.0, 10.0);
-  std::vector<OutputRow> rows(20000);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    OutputRow& r = rows[i];
-    r.t = 0.001 * static_cast<double>(i);
-    for (Vector2* v : {&r.qd, &r.qm, &r.dqm, &r.qs, &r.dqs, &r.tau_m, &r.tau_s, &r.em, &r.es, &r.foot_d,
-                       &r.foot_m, &r.foot_s, &r.qrs}) {
-      *v = {value(rng), i % 7 == 0 ? -0.0 : value(rng)};
-    }
-  }
+  const std::vector<OutputRow> rows = test::rows_from(20000, [&](std::size_t i) {
+    return Vector2{value(rng), i % 7 == 0 ? -0.0 : value(rng)};
+  });
   const auto path =
       std::filesystem::temp_directory_path() / ("legsync-csv-chunks-" + std::to_string(::getpid()) + ".csv");
   write_timeseries_csv(path, rows);
@@ -91,6 +76,32 @@ TEST(TimeseriesCsv, TheFileIsTheFormattedTextAcrossChunks) {
   const std::size_t first = text.find('\n') + 1;
   EXPECT_EQ(text.substr(first, line.size() + 1), line + "\n");
   EXPECT_EQ(text.find("-0,"), std::string::npos);
+}
+
+TEST(TimeseriesCsv, TheFileIsTheFormattedTextWhereverTheSecondThreadTakesOver) {
+  // From 2048 rows the later half is formatted on a second thread and written after the first
+  // half: at every size around that and an odd one, the file is the text, row for row.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> value(-1e3, 1e3);
+  for (const std::size_t count : {1u, 2u, 2047u, 2048u, 2049u, 4097u}) {
+    const std::vector<OutputRow> rows = test::rows_from(count, [&](std::size_t i) {
+      return Vector2{value(rng), static_cast<double>(i)};
+    });
+    const auto path =
+        std::filesystem::temp_directory_path() / ("legsync-csv-split-" + std::to_string(::getpid()) + ".csv");
+    write_timeseries_csv(path, rows);
+    const CsvTable table = read_csv_table(path);
+    std::ifstream in(path, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::filesystem::remove(path);
+    EXPECT_TRUE(file == format_timeseries_csv(rows)) << count << " rows";
+    ASSERT_EQ(table.rows(), count);
+    // Every row in its place: the second column of each vector counts the rows.
+    for (std::size_t i = 0; i < count; ++i) {
+      ASSERT_EQ(table.column("qd2")[i], static_cast<double>(i)) << count << " rows, row " << i;
+      ASSERT_EQ(table.column("qrs1")[i], rows[i].qrs[0]) << count << " rows, row " << i;
+    }
+  }
 }
 
 TEST(TimeseriesCsv, NonFiniteNumbersAreRefusedNamingTheColumnAndRowAndNothingIsWritten) {

@@ -18,6 +18,7 @@
 #include "legsync/io/atomic_file.hpp"
 #include "legsync/io/csv_table.hpp"
 #include "legsync/io/timeseries_csv.hpp"
+#include "test_rows.hpp"
 
 namespace legsync {
 namespace {
@@ -51,20 +52,7 @@ NpyFile parse_header(const std::string& bytes) {
   return file;
 }
 
-std::vector<OutputRow> random_rows(std::size_t count, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> value(-1e3, 1e3);
-  std::vector<OutputRow> rows(count);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    OutputRow& r = rows[i];
-    r.t = 0.001 * static_cast<double>(i);
-    for (Vector2* v : {&r.qd, &r.qm, &r.dqm, &r.qs, &r.dqs, &r.tau_m, &r.tau_s, &r.em, &r.es, &r.foot_d,
-                       &r.foot_m, &r.foot_s, &r.qrs}) {
-      *v = {value(rng), value(rng) * 1e-9};
-    }
-  }
-  return rows;
-}
+using test::random_rows;
 
 TEST(TimeseriesNpy, HeaderIsNumpysFormatOneWithAFloat64FieldPerColumn) {
   for (const std::size_t rows :
