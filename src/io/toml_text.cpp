@@ -57,15 +57,14 @@ std::string describe_character(std::string_view text, std::size_t at) {
 /// line-ending backslash trims. TOML allows non-ASCII text only in strings and comments, so a
 /// non-ASCII character anywhere else is a syntax error anyway, reported here with its line and
 /// column; a quote that is not after a separator (whitespace, `=`, `[`, `{`, `,` or `.`), or is
-/// inside such a value, starts no string. Inside a multi-line basic string, one
-/// right after a backslash (or after a backslash and spaces) is not a valid escape either; one
-/// right after a line-ending backslash and the whitespace it trims is valid TOML, and is
-/// refused all the same.
+/// inside such a value, starts no string. Inside a multi-line basic string, one right after a
+/// backslash (or after a backslash and spaces) is not a valid escape either, and is refused
+/// here too. One right after a line-ending backslash and the whitespace it trims is valid TOML
+/// and is read: the stand-ins (below) are what toml++ sees there.
 void check_characters(std::string_view text, std::string_view source) {
   enum class In { code, comment, basic, literal, multiline_basic, multiline_literal };
   In in = In::code;
   std::size_t line = 1, line_start = 0;
-  bool after_line_ending_backslash = false;
   bool in_number = false;  // in code, inside a value that starts with a digit or a sign
   const auto refuse = [&](std::size_t at, const std::string& what) {
     refuse_at(source, line, at - line_start + 1, what);
@@ -135,19 +134,12 @@ void check_characters(std::string_view text, std::string_view source) {
         if (c == '\'' || c == '\n') in = In::code;
         break;
       case In::multiline_basic:
-        if (after_line_ending_backslash) {
-          if (c == ' ' || c == '\t' || c == '\r' || c == '\n') break;
-          after_line_ending_backslash = false;
-          if (!ascii) {
-            refuse(i, "a character that is not ASCII (" + describe_character(text, i) +
-                          ") right after a line-ending backslash in a multi-line string");
-          }
-        }
         if (c == '\\') {
           std::size_t j = i + 1;
           while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
           if (j < text.size() && text[j] == '\n') {
-            after_line_ending_backslash = true;
+            // A line-ending backslash: what follows the whitespace it trims is text, whatever
+            // it is (the stand-ins below keep toml++'s whitespace test defined there).
           } else if (j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80) {
             refuse(j, "a character that is not ASCII (" + describe_character(text, j) +
                           ") after a backslash in a multi-line string: not an escape (TOML's are " +

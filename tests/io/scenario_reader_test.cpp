@@ -732,8 +732,6 @@ TEST(ScenarioSyntaxTest, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeToml) {
       {"AfterAValue", "name = \"x\"\xc2\xa7\n", "1:11:", "U+00A7"},
       // Not UTF-8 at all.
       {"InvalidUtf8", "a = 1\n\xff\n", "2:1:", "byte 0xFF"},
-      // Issue 190: a line-ending backslash in a multi-line string, then U+00A7.
-      {"AfterALineEndingBackslash", "s = \"\"\"\\\n  \xc2\xa7\"\"\"\n", "2:3:", "U+00A7"},
       // The fuzzer's input of the 2026-12-13 CI run: a backslash, then U+FEF7 (the third
       // range), in a multi-line basic string, where toml++ asks whether a line-ending
       // backslash starts.
@@ -767,7 +765,7 @@ TEST(ScenarioSyntaxTest, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeToml) {
 
 TEST(ScenarioSyntaxTest, NonAsciiInStringsAndCommentsIsStillRead) {
   // The same characters where TOML allows them: in comments, in basic, literal and
-  // multi-line strings (also after a line-ending backslash once text has started).
+  // multi-line strings (also after a line-ending backslash, right after or once text has started).
   TomlText text = paper_text();
   text.set("", "name",
            "\"Ram\xc3\xadrez \xc2\xa7 \xd1\x93 \xe3\x80\x85\" # Gr\xc3\xb6\xc3\x9f"
@@ -779,6 +777,15 @@ TEST(ScenarioSyntaxTest, NonAsciiInStringsAndCommentsIsStillRead) {
   EXPECT_EQ(parse_scenario(text.str()).name, "\xc2\xa7\n\xd1\x93");
   text.set("", "name", "\"\"\"a \\\n  b\xc2\xa7\"\"\"");
   EXPECT_EQ(parse_scenario(text.str()).name, "a b\xc2\xa7");
+  // Issue 190's input, which toml++ 3.3 cannot be given as it is: a line-ending backslash,
+  // then (after the whitespace it trims) a character whose whitespace test is undefined; in
+  // each of the three ranges, after spaces and after a further line.
+  for (const char* character : {"\xc2\xa7", "\xe3\x80\x81", "\xef\xbb\xb7"}) {
+    text.set("", "name", std::string("\"\"\"a\\\n  ") + character + "b\"\"\"");
+    EXPECT_EQ(parse_scenario(text.str()).name, std::string("a") + character + "b");
+    text.set("", "name", std::string("\"\"\"a\\  \r\n\n\t") + character + "\"\"\"");
+    EXPECT_EQ(parse_scenario(text.str()).name, std::string("a") + character);
+  }
   text.set("", "name", "'\xc2\xa7'");
   EXPECT_EQ(parse_scenario(text.str()).name, "\xc2\xa7");
   // Strings after every separator TOML has: `=` without a space, `[` and `,` in an array
