@@ -53,6 +53,12 @@ std::string script_head(int width, int height, int font_points, const std::files
   return head;
 }
 
+std::string TemporaryDirectory::data_file(const char* name, const std::string& text) const {
+  const std::filesystem::path file = path_ / name;
+  write_text_file(file, text);
+  return gnuplot_path(file);
+}
+
 void write_text_file(const std::filesystem::path& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
   out.write(content.data(), static_cast<std::streamsize>(content.size()));

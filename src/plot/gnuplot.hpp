@@ -65,6 +65,9 @@ class TemporaryDirectory {
   TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
 
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
+  /// Writes `text` to the file `name` in the directory (FigureError on failure) and returns
+  /// its path as a gnuplot string, ready for a plot command.
+  [[nodiscard]] std::string data_file(const char* name, const std::string& text) const;
 
  private:
   std::filesystem::path path_;

@@ -16,7 +16,6 @@
 namespace legsync {
 namespace {
 
-using plot_detail::gnuplot_path;
 using plot_detail::gnuplot_string;
 using plot_detail::number;
 
@@ -196,11 +195,6 @@ void draw_heat_map(const SweepSpec& spec, std::span<const CaseResult> results,
   const plot_detail::TemporaryDirectory work;
   plot_detail::PendingFigures pending;
   const std::filesystem::path drawn = pending.add(png);
-  const auto data = [&](const char* name, const std::string& text) {
-    const std::filesystem::path path = work.path() / name;
-    plot_detail::write_text_file(path, text);
-    return gnuplot_path(path);
-  };
   int font = 0;
   std::ostringstream s;
   s.imbue(std::locale::classic());
@@ -221,29 +215,29 @@ void draw_heat_map(const SweepSpec& spec, std::span<const CaseResult> results,
   const int cell_font = std::max(7, font - static_cast<int>(std::max(nx, ny) / 4));
   std::vector<std::string> plots;
   if (!synced.empty()) {
-    plots.push_back(data("synced.dat", synced) +
+    plots.push_back(work.data_file("synced.dat", synced) +
                     " using 1:2:(0.5):(0.5):3 with boxxyerror fc palette notitle");
   }
   if (!never_cells.empty()) {
-    const std::string file = data("never.dat", never_cells);
+    const std::string file = work.data_file("never.dat", never_cells);
     plots.push_back(file + " using 1:2:(0.5):(0.5) with boxxyerror fc rgb '" + kNeverColour +
                     "' title 'never synchronized (×)'");
     plots.push_back(file + " using 1:2:('×') with labels font '," + std::to_string(cell_font + 6) +
                     "' tc rgb '" + kNeverMarkColour + "' notitle");
   }
   if (!failed_cells.empty()) {
-    const std::string file = data("failed.dat", failed_cells);
+    const std::string file = work.data_file("failed.dat", failed_cells);
     plots.push_back(file + " using 1:2:(0.5):(0.5) with boxxyerror fc rgb '" + kFailedColour +
                     "' title 'failed or invalid (!)'");
     plots.push_back(file + " using 1:2:('!') with labels font '," + std::to_string(cell_font + 6) +
                     "' tc rgb '#ffffff' notitle");
   }
   if (labelled && !light_labels.empty()) {
-    plots.push_back(data("light.dat", light_labels) + " using 1:2:3 with labels font '," +
+    plots.push_back(work.data_file("light.dat", light_labels) + " using 1:2:3 with labels font '," +
                     std::to_string(cell_font) + "' tc rgb '#ffffff' notitle");
   }
   if (labelled && !dark_labels.empty()) {
-    plots.push_back(data("dark.dat", dark_labels) + " using 1:2:3 with labels font '," +
+    plots.push_back(work.data_file("dark.dat", dark_labels) + " using 1:2:3 with labels font '," +
                     std::to_string(cell_font) + "' tc rgb '#000000' notitle");
   }
   s << "plot ";
@@ -311,11 +305,6 @@ void draw_histogram(const SweepSpec& spec, std::span<const CaseResult> results,
   const plot_detail::TemporaryDirectory work;
   plot_detail::PendingFigures pending;
   const std::filesystem::path drawn = pending.add(png);
-  const auto data = [&](const char* name, const std::string& text) {
-    const std::filesystem::path path = work.path() / name;
-    plot_detail::write_text_file(path, text);
-    return gnuplot_path(path);
-  };
   int font = 0;
   std::ostringstream s;
   s.imbue(std::locale::classic());
@@ -334,7 +323,7 @@ void draw_histogram(const SweepSpec& spec, std::span<const CaseResult> results,
     << "set style fill solid 0.75 border lc rgb '" << kBarColour << "'\n"
     << "unset key\n";
   if (times.empty()) s << "set label 1 'no case synchronized' at graph 0.5, graph 0.5 center\n";
-  s << "plot " << data("histogram.dat", histogram) << " using 1:2 with boxes lc rgb '" << kBarColour
+  s << "plot " << work.data_file("histogram.dat", histogram) << " using 1:2 with boxes lc rgb '" << kBarColour
     << "' notitle\n";
   s << "unset label 1\n";
   // (b) the sync time against the first parameter, those without one in a band above.
@@ -369,16 +358,16 @@ void draw_histogram(const SweepSpec& spec, std::span<const CaseResult> results,
   std::vector<std::string> plots;
   const std::string style = spec.design == SweepDesign::grid ? "linespoints" : "points";
   if (!points.empty()) {
-    plots.push_back(data("points.dat", points) + " using 1:2 with " + style + " pt 7 ps 1.2 lc rgb '" +
-                    kPointColour + "' title 'synchronized'");
+    plots.push_back(work.data_file("points.dat", points) + " using 1:2 with " + style +
+                    " pt 7 ps 1.2 lc rgb '" + kPointColour + "' title 'synchronized'");
   }
   if (!never_points.empty()) {
-    plots.push_back(data("never.dat", never_points) + " using 1:(" + number(band) +
+    plots.push_back(work.data_file("never.dat", never_points) + " using 1:(" + number(band) +
                     ") with points pt 2 ps 2 lw 2 lc rgb '" + kNeverMarkColour + "' title " +
                     gnuplot_string("never synchronized (" + std::to_string(never) + ")"));
   }
   if (!failed_points.empty()) {
-    plots.push_back(data("failed.dat", failed_points) + " using 1:(" + number(band) +
+    plots.push_back(work.data_file("failed.dat", failed_points) + " using 1:(" + number(band) +
                     ") with points pt 6 ps 2 lw 2 lc rgb '" + kFailedColour + "' title " +
                     gnuplot_string("failed or invalid (" + std::to_string(failed) + ")"));
   }
