@@ -8,11 +8,7 @@ struct CircleKey {
   CirclePath path;
   double l1 = 0.0, l2 = 0.0, duration = 0.0;
 
-  [[nodiscard]] bool operator==(const CircleKey& other) const noexcept {
-    return path.center == other.path.center && path.radius == other.path.radius &&
-           path.omega == other.path.omega && path.phase == other.path.phase && path.knee == other.path.knee &&
-           l1 == other.l1 && l2 == other.l2 && duration == other.duration;
-  }
+  friend bool operator==(const CircleKey& a, const CircleKey& b) = default;
 };
 
 struct LastCircle {

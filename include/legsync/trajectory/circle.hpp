@@ -23,6 +23,9 @@ struct CirclePath {
   void foot(double t, Vector2& x, Vector2& dx, Vector2& ddx) const noexcept;
   /// 2 pi / |omega|, s (infinite for omega = 0).
   [[nodiscard]] double period() const noexcept;
+
+  /// Every field equal (a sweep's runs share a trajectory built from an equal path).
+  friend bool operator==(const CirclePath& a, const CirclePath& b) = default;
 };
 
 /// A path that cannot be followed: names the time and the point.
