@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "legsync/metrics/gait_metrics.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 
 namespace legsync::internal {
@@ -50,6 +51,17 @@ inline void add_run_metrics(nlohmann::json& out, const RunMetrics& metrics) {
 inline void add_metrics(nlohmann::json& out, const RunMetrics& metrics, double sync_tolerance) {
   add_run_metrics(out, metrics);
   out["sync_tolerance"] = sync_tolerance;
+}
+
+/// A gait run's comparison with the person's other leg (summary.json's "other_leg", a sweep
+/// case's too): scored_from_s, period_s (null without one), rows, rms_slave_rad and
+/// rms_reference_rad.
+[[nodiscard]] inline nlohmann::json json_other_leg(const OtherLegMetrics& other) {
+  return {{"scored_from_s", other.scored_from},
+          {"period_s", json_optional(other.period)},
+          {"rows", other.rows},
+          {"rms_slave_rad", json_array(other.rms_slave)},
+          {"rms_reference_rad", json_array(other.rms_reference)}};
 }
 
 }  // namespace legsync::internal

@@ -98,12 +98,7 @@ std::string format_summary_json(const Scenario& scenario, const SimulationResult
     summary["period_s"] = {{"final", last.period}, {"trusted", last.period_trusted}};
   }
   if (const std::optional<OtherLegMetrics> other = other_leg_metrics(scenario, result)) {
-    summary["other_leg"] = {
-        {"scored_from_s", other->scored_from},
-        {"period_s", other->period ? nlohmann::json(*other->period) : nlohmann::json(nullptr)},
-        {"rows", other->rows},
-        {"rms_slave_rad", {other->rms_slave[0], other->rms_slave[1]}},
-        {"rms_reference_rad", {other->rms_reference[0], other->rms_reference[1]}}};
+    summary["other_leg"] = internal::json_other_leg(*other);
   }
   check_finite(summary, "");
   return summary.dump(2) + "\n";

@@ -102,6 +102,7 @@ CaseRun run_case_keeping(const SweepSpec& spec, const SweepCase& sweep_case, boo
     RunMetrics metrics = compute_metrics(simulation.rows, scenario->sync_tolerance);
     result.status = CaseStatus::ok;
     result.metrics = metrics;
+    result.other_leg = other_leg_metrics(*scenario, simulation);
     result.statistics = simulation.statistics;
     result.warnings = simulation.warnings;
     if (keep) {
@@ -165,6 +166,7 @@ std::string format_case_result(const CaseResult& result, std::string_view spec_h
     j["rejected_steps"] = result.statistics.rejected_steps;
     j["rhs_evaluations"] = result.statistics.rhs_evaluations;
     j["jacobian_evaluations"] = result.statistics.jacobian_evaluations;
+    if (result.other_leg) j["other_leg"] = internal::json_other_leg(*result.other_leg);
   }
   // A non-finite number would become null and not read back; a result never holds one.
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -229,6 +231,21 @@ CaseResult parse_case_result(std::string_view text, std::string_view spec_hash) 
     result.statistics.rejected_steps = count_field(j, "rejected_steps");
     result.statistics.rhs_evaluations = count_field(j, "rhs_evaluations");
     result.statistics.jacobian_evaluations = count_field(j, "jacobian_evaluations");
+    if (j.contains("other_leg")) {
+      const nlohmann::json& o = field(j, "other_leg");
+      if (!o.is_object()) bad("\"other_leg\" is not an object");
+      OtherLegMetrics other;
+      other.scored_from = number_field(o, "scored_from_s");
+      const nlohmann::json& period = field(o, "period_s");
+      if (!period.is_null() && !period.is_number()) bad("\"period_s\" is not a number or null");
+      if (period.is_number()) other.period = period.get<double>();
+      const long rows = count_field(o, "rows");
+      if (rows < 0) bad("\"rows\" is negative");
+      other.rows = static_cast<std::size_t>(rows);
+      other.rms_slave = vector_field(o, "rms_slave_rad");
+      other.rms_reference = vector_field(o, "rms_reference_rad");
+      result.other_leg = other;
+    }
   }
   return result;
 }

@@ -262,7 +262,9 @@ std::string format_sweep_table(const SweepSpec& spec, std::span<const CaseResult
   for (const SweepParameter& p : spec.parameters) cell(csv_field(p.key));
   text +=
       ",status,sync_time_1,sync_time_2,tracking_time_1,tracking_time_2,rms_es_1,rms_es_2,max_abs_tau_s_1,"
-      "max_abs_tau_s_2,steps,wall_time_s,message\n";
+      "max_abs_tau_s_2";
+  if (spec.compares_other_leg) text += ",rms_other_leg_1,rms_other_leg_2";
+  text += ",steps,wall_time_s,message\n";
   for (const CaseResult& r : results) {
     text += std::to_string(r.index);
     for (const double v : r.values) cell(number_text(v));
@@ -273,9 +275,12 @@ std::string format_sweep_table(const SweepSpec& spec, std::span<const CaseResult
       for (const auto& t : m.tracking_time) cell(optional_text(t));
       for (int j = 0; j < 2; ++j) cell(number_text(m.rms_es[j]));
       for (int j = 0; j < 2; ++j) cell(number_text(m.max_abs_tau_s[j]));
+      if (spec.compares_other_leg) {
+        for (int j = 0; j < 2; ++j) cell(r.other_leg ? number_text(r.other_leg->rms_slave[j]) : "");
+      }
       cell(std::to_string(r.statistics.accepted_steps));
     } else {
-      text += ",,,,,,,,,";
+      text += spec.compares_other_leg ? ",,,,,,,,,,," : ",,,,,,,,,";
     }
     cell(number_text(r.wall_time_s));
     std::string message = r.message;

@@ -405,7 +405,9 @@ SweepSpec parse_sweep_spec(std::string_view text, const std::filesystem::path& s
     }
   }
   try {
-    (void)scenario_from_document(base, spec.base_path.parent_path());
+    const Scenario fixed_base = scenario_from_document(base, spec.base_path.parent_path());
+    const RecordedPath* recorded = recorded_path(fixed_base);
+    spec.compares_other_leg = recorded != nullptr && recorded->other_leg.has_value();
   } catch (const ScenarioError& error) {
     throw SweepSpecError(spec.fixed.empty() ? "base" : "fixed",
                          std::string(spec.fixed.empty() ? "the base scenario"

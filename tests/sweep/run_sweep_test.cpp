@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "../common/npy.hpp"
+#include "legsync/metrics/gait_metrics.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/sim/simulate.hpp"
 #include "legsync/sweep/case_result.hpp"
@@ -289,6 +290,61 @@ TEST_F(RunSweepTest, ACaseResultReadsBackBitForBit) {
   EXPECT_EQ(format_sweep_table(s, std::span(&r, 1)), format_sweep_table(s, std::span(&back, 1)));
   EXPECT_THROW((void)parse_case_result(text, "0000000000000000"), std::invalid_argument);
   EXPECT_THROW((void)parse_case_result(text.substr(0, text.size() / 2), s.hash), std::invalid_argument);
+}
+
+TEST_F(RunSweepTest, AGaitSweepTabulatesHowCloseTheSlaveCameToTheOtherLeg) {
+  // scenarios/walking.toml compares the slave with the person's left leg: two slave boundary
+  // layers, and a slave mass the reader refuses (no measures for it).
+  const std::string gait_spec = "base = \"" + (fs::path(LEGSYNC_SCENARIOS) / "walking.toml").string() +
+                                "\"\n\n[design]\ntype = \"grid\"\n\n"
+                                "[[parameters]]\nkey = \"slave.controller.boundary_layer\"\n"
+                                "values = [0.05, 0.2]\n\n"
+                                "[[parameters]]\nkey = \"slave.leg.me\"\nvalues = [2.5, -1.0]\n";
+  const SweepSpec s = parse_sweep_spec(gait_spec, dir_ / "gait.toml");
+  EXPECT_TRUE(s.compares_other_leg);
+  const SweepSummary summary = sweep(s, "gait", 2);
+  ASSERT_TRUE(summary.complete);
+  ASSERT_EQ(summary.results.size(), 4u);
+  const std::string t = table("gait");
+  const std::string header = t.substr(0, t.find('\n'));
+  EXPECT_NE(header.find(",max_abs_tau_s_2,rms_other_leg_1,rms_other_leg_2,steps,"), std::string::npos)
+      << header;
+  const std::vector<SweepCase> cases = expand_cases(s);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE("case " + std::to_string(i));
+    const CaseResult& r = summary.results[i];
+    if (cases[i].values[1] < 0.0) {
+      EXPECT_EQ(r.status, CaseStatus::invalid);
+      EXPECT_FALSE(r.other_leg.has_value());
+      EXPECT_EQ(column(t, "rms_other_leg_1")[i], "");
+      continue;
+    }
+    ASSERT_EQ(r.status, CaseStatus::ok) << r.message;
+    // The case's own run, measured as `legsync run` measures it for summary.json.
+    const Scenario scenario = case_scenario(s, cases[i]);
+    const std::optional<OtherLegMetrics> expected = other_leg_metrics(scenario, simulate(scenario));
+    ASSERT_TRUE(expected.has_value());
+    ASSERT_TRUE(r.other_leg.has_value());
+    EXPECT_EQ(r.other_leg->rms_slave, expected->rms_slave);
+    EXPECT_EQ(r.other_leg->rms_reference, expected->rms_reference);
+    EXPECT_EQ(r.other_leg->rows, expected->rows);
+    EXPECT_EQ(std::stod(column(t, "rms_other_leg_1")[i]), expected->rms_slave[0]);
+    EXPECT_EQ(std::stod(column(t, "rms_other_leg_2")[i]), expected->rms_slave[1]);
+    // Walking's slave stays within a few degrees of the other leg (docs/gait.md).
+    EXPECT_LT(expected->rms_slave.maxCoeff(), 0.2);
+    // The result file reads back with it, bit for bit, and makes the same table.
+    const CaseResult back = parse_case_result(format_case_result(r, s.hash), s.hash);
+    ASSERT_TRUE(back.other_leg.has_value());
+    EXPECT_EQ(back.other_leg->rms_slave, r.other_leg->rms_slave);
+    EXPECT_EQ(back.other_leg->rms_reference, r.other_leg->rms_reference);
+    EXPECT_EQ(back.other_leg->scored_from, r.other_leg->scored_from);
+    EXPECT_EQ(back.other_leg->period, r.other_leg->period);
+    EXPECT_EQ(back.other_leg->rows, r.other_leg->rows);
+    EXPECT_EQ(format_sweep_table(s, std::span(&r, 1)), format_sweep_table(s, std::span(&back, 1)));
+  }
+  // A sweep of the paper, which has no other leg, has no such columns.
+  EXPECT_FALSE(spec(kBoundaryLayerSpec).compares_other_leg);
+  EXPECT_EQ(format_sweep_table(spec(kBoundaryLayerSpec), {}).find("other_leg"), std::string::npos);
 }
 
 TEST_F(RunSweepTest, TheTableQuotesAMessageWithACommaOrQuote) {

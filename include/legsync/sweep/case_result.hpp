@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "legsync/metrics/gait_metrics.hpp"
 #include "legsync/metrics/sync_metrics.hpp"
 #include "legsync/sim/dense_step.hpp"
 #include "legsync/sweep/sweep_cases.hpp"
@@ -30,7 +31,10 @@ struct CaseResult {
   /// ok: validate()'s warnings of the case's scenario (e.g. a pbar that no longer bounds |p|).
   std::vector<std::string> warnings;
   std::optional<RunMetrics> metrics;  ///< present when ok
-  IntegratorStatistics statistics;    ///< the run's counters (ok only, zero otherwise)
+  /// ok, and the scenario compares the slave with the person's other leg (trajectory.compare):
+  /// how close it came (summary.json's "other_leg"); absent without a row after the warm-up.
+  std::optional<OtherLegMetrics> other_leg;
+  IntegratorStatistics statistics;  ///< the run's counters (ok only, zero otherwise)
   /// The case's wall time, reading its scenario, simulating and measuring, s. The only
   /// number of a result that is not a function of the case alone.
   double wall_time_s = 0.0;

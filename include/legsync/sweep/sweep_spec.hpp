@@ -81,6 +81,9 @@ struct SweepSpec {
   std::uint64_t seed = 0;                                   ///< latin-hypercube: the random generator's seed
   std::vector<SweepParameter> parameters;                   ///< in the spec's order: the table's columns
   SyncTimeMeasure figure_sync_time = SyncTimeMeasure::max;  ///< `figures.sync_time`
+  /// The cases compare the slave with the person's other leg (the base scenario, with the
+  /// fixed settings, has trajectory.compare): sweep.csv has the rms_other_leg columns.
+  bool compares_other_leg = false;
   /// 16 hex digits of a 64-bit FNV-1a hash of text and base_text: a sweep folder holds the
   /// results of one spec (run_sweep refuses another unless restarted).
   std::string hash;
