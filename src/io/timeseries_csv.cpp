@@ -64,10 +64,14 @@ namespace {
 /// Below this many rows the file is formatted on one thread: a thread's start (tens of us) and
 /// its text's memory would cost more than the half of the formatting it takes over.
 constexpr std::size_t kTwoThreadRows = 2048;
+/// The rows are formatted on two threads this many at a time, so that the second thread's text
+/// is at most half of it (5.5 MB), however long the run: an hour's rows at 1 ms are 0.8 GB
+/// themselves, and their later half's text would be as much again.
+constexpr std::size_t kSegmentRows = 16384;
 
-/// Text for `rows` lines in memory of LargePageAllocator, at least one huge page of it: a page
-/// fault per 2 MiB, where 4 KiB pages would fault 500 times (about 6 ms on this project's
-/// virtual machines, more than a second thread saves on a small file).
+/// Text for up to `rows` lines in memory of LargePageAllocator, at least one huge page of it:
+/// a page fault per 2 MiB, where 4 KiB pages would fault 500 times (about 6 ms on this
+/// project's virtual machines, more than a second thread saves on a small file).
 class RowsText {
  public:
   explicit RowsText(std::size_t rows)
@@ -78,7 +82,9 @@ class RowsText {
   RowsText& operator=(const RowsText&) = delete;
   ~RowsText() { LargePageAllocator<char>().deallocate(begin_, capacity_); }
 
+  /// Replaces the text with `rows` (no more than the constructor's count).
   void format(std::span<const OutputRow> rows) noexcept {
+    end_ = begin_;
     for (const OutputRow& row : rows) end_ = format_row(row, end_);
   }
   [[nodiscard]] std::string_view text() const noexcept {
@@ -91,19 +97,27 @@ class RowsText {
   char* end_;
 };
 
-/// Formats `rows` a chunk at a time into one buffer that stays in cache, and writes each chunk.
-void write_rows(AtomicFileWriter& file, std::span<const OutputRow> rows) {
-  const std::unique_ptr<char[]> chunk(new char[kChunkChars]);
-  char* out = chunk.get();
-  for (const OutputRow& row : rows) {
-    if (static_cast<std::size_t>(out - chunk.get()) > kChunkChars - kMaxLineChars) {
-      file.write(std::string_view(chunk.get(), static_cast<std::size_t>(out - chunk.get())));
-      out = chunk.get();
+/// Formats rows a chunk at a time into one buffer that stays in cache, and writes each chunk.
+class ChunkWriter {
+ public:
+  explicit ChunkWriter(AtomicFileWriter& file) : file_(file), chunk_(new char[kChunkChars]) {}
+
+  void write(std::span<const OutputRow> rows) {
+    char* out = chunk_.get();
+    for (const OutputRow& row : rows) {
+      if (static_cast<std::size_t>(out - chunk_.get()) > kChunkChars - kMaxLineChars) {
+        file_.write(std::string_view(chunk_.get(), static_cast<std::size_t>(out - chunk_.get())));
+        out = chunk_.get();
+      }
+      out = format_row(row, out);
     }
-    out = format_row(row, out);
+    file_.write(std::string_view(chunk_.get(), static_cast<std::size_t>(out - chunk_.get())));
   }
-  file.write(std::string_view(chunk.get(), static_cast<std::size_t>(out - chunk.get())));
-}
+
+ private:
+  AtomicFileWriter& file_;
+  std::unique_ptr<char[]> chunk_;
+};
 
 }  // namespace
 
@@ -112,27 +126,38 @@ void write_timeseries_csv(const std::filesystem::path& path, std::span<const Out
   io_detail::check_rows_finite(rows, "timeseries.csv", true);
   AtomicFileWriter file(path);
   file.write(header_line());
+  ChunkWriter chunks(file);
   if (rows.size() < kTwoThreadRows || std::thread::hardware_concurrency() < 2) {
-    write_rows(file, rows);
+    chunks.write(rows);
     file.commit();
     return;
   }
-  // The formatting is the file's cost (docs/performance.md, "The CSV"): a second thread formats
-  // the later half into memory while this one formats and writes the first, then it is written.
-  const std::size_t split = rows.size() / 2;
-  const std::span<const OutputRow> later = rows.subspan(split);
-  RowsText later_text(later.size());
-  {
-    std::jthread helper;  // joined before later_text is read or freed, also when a write throws
-    try {
-      helper = std::jthread([&later_text, later] { later_text.format(later); });
-    } catch (const std::system_error&) {
-      // No thread to be had (a process at its limit): the same text, on this one.
+  // The formatting is the file's cost (docs/performance.md, "The CSV"). In each segment a
+  // second thread formats the later half into memory while this one formats and writes the
+  // first; then the later half is written.
+  const std::size_t largest_segment = std::min(rows.size(), kSegmentRows);
+  RowsText later_text(largest_segment - largest_segment / 2);
+  for (std::size_t begin = 0; begin < rows.size(); begin += kSegmentRows) {
+    const std::span<const OutputRow> segment =
+        rows.subspan(begin, std::min(kSegmentRows, rows.size() - begin));
+    if (segment.size() < kTwoThreadRows) {
+      chunks.write(segment);
+      continue;
     }
-    write_rows(file, rows.first(split));
-    if (!helper.joinable()) later_text.format(later);
+    const std::size_t split = segment.size() / 2;
+    const std::span<const OutputRow> later = segment.subspan(split);
+    {
+      std::jthread helper;  // joined before later_text is read or freed, also when a write throws
+      try {
+        helper = std::jthread([&later_text, later] { later_text.format(later); });
+      } catch (const std::system_error&) {
+        // No thread to be had (a process at its limit): the same text, on this one.
+      }
+      chunks.write(segment.first(split));
+      if (!helper.joinable()) later_text.format(later);
+    }
+    file.write(later_text.text());
   }
-  file.write(later_text.text());
   file.commit();
 }
 

@@ -79,11 +79,13 @@ TEST(TimeseriesCsv, TheFileIsTheFormattedTextAcrossChunks) {
 }
 
 TEST(TimeseriesCsv, TheFileIsTheFormattedTextWhereverTheSecondThreadTakesOver) {
-  // From 2048 rows the later half is formatted on a second thread and written after the first
-  // half: at every size around that and an odd one, the file is the text, row for row.
+  // From 2048 rows the later half of each segment of 16384 rows is formatted on a second thread
+  // and written after the first half: at every size around those and an odd one, the file is
+  // the text, row for row (a last segment too short for two threads, one just long enough).
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> value(-1e3, 1e3);
-  for (const std::size_t count : {1u, 2u, 2047u, 2048u, 2049u, 4097u}) {
+  for (const std::size_t count :
+       {1u, 2u, 2047u, 2048u, 2049u, 4097u, 16384u, 16385u, 18431u, 18432u, 35001u}) {
     const std::vector<OutputRow> rows = test::rows_from(count, [&](std::size_t i) {
       return Vector2{value(rng), static_cast<double>(i)};
     });

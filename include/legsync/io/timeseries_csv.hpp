@@ -17,8 +17,8 @@ namespace legsync {
 
 /// Writes format_timeseries_csv(rows) atomically to `path` (OutputError on failure, and
 /// nothing written for a non-finite number). From 2048 rows, on machines of two or more cores,
-/// a second thread formats the later half while the caller formats and writes the first: the
-/// same bytes in about half the time (docs/performance.md).
+/// a second thread formats the later half (of each 16384 rows) while the caller formats and
+/// writes the first: the same bytes in about half the time (docs/performance.md).
 void write_timeseries_csv(const std::filesystem::path& path, std::span<const OutputRow> rows);
 
 }  // namespace legsync
