@@ -16,7 +16,9 @@
 namespace legsync {
 namespace {
 
-constexpr const char* kFormat = "legsync sweep case 1";
+/// 2: a gait case's "other_leg". A result of format 1 is not read back: its case runs again, so
+/// that a resumed gait sweep's table has the other-leg columns of every case.
+constexpr const char* kFormat = "legsync sweep case 2";
 
 using internal::add_run_metrics;
 

@@ -184,7 +184,7 @@ TEST_F(RunSweepTest, ResumingSkipsFinishedCasesAndGivesTheSameTable) {
   // The resumed cases' wall times are their first run's.
   EXPECT_EQ(column(table("out"), "wall_time_s")[0], column(complete, "wall_time_s")[0]);
   // A result file that does not read back (truncated by a crash of the file system) is run again.
-  write_text(dir_ / "out" / "cases" / "2" / kCaseResultFile, "{\"format\": \"legsync sweep case 1\"");
+  write_text(dir_ / "out" / "cases" / "2" / kCaseResultFile, "{\"format\": \"legsync sweep case 2\"");
   const SweepSummary third = sweep(s, "out", 1);
   EXPECT_EQ(third.skipped, 4u);
   EXPECT_EQ(without_column(table("out"), "wall_time_s"), without_column(complete, "wall_time_s"));
@@ -342,6 +342,18 @@ TEST_F(RunSweepTest, AGaitSweepTabulatesHowCloseTheSlaveCameToTheOtherLeg) {
     EXPECT_EQ(back.other_leg->rows, r.other_leg->rows);
     EXPECT_EQ(format_sweep_table(s, std::span(&r, 1)), format_sweep_table(s, std::span(&back, 1)));
   }
+  // A result file of the format before "other_leg" (1) is not read back on resume: its case
+  // runs again, and the table is the same.
+  const fs::path file = dir_ / "gait" / "cases" / "0" / kCaseResultFile;
+  std::string old_result = replaced(read_text(file), "legsync sweep case 2", "legsync sweep case 1");
+  old_result.erase(old_result.find(",\"other_leg\":{"),
+                   old_result.find("},\"rejected_steps\"") + 1 - old_result.find(",\"other_leg\":{"));
+  ASSERT_EQ(old_result.find("other_leg"), std::string::npos) << old_result;
+  write_text(file, old_result);
+  const SweepSummary resumed = sweep(s, "gait", 2);
+  ASSERT_TRUE(resumed.complete);
+  EXPECT_EQ(resumed.skipped, 3u);
+  EXPECT_EQ(without_column(table("gait"), "wall_time_s"), without_column(t, "wall_time_s"));
   // A sweep of the paper, which has no other leg, has no such columns.
   EXPECT_FALSE(spec(kBoundaryLayerSpec).compares_other_leg);
   EXPECT_EQ(format_sweep_table(spec(kBoundaryLayerSpec), {}).find("other_leg"), std::string::npos);
