@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -126,6 +127,23 @@ void print_summary(const SweepSpec& spec, const SweepSummary& summary, int ranks
     std::cout << "  sync time (" << to_string(spec.figure_sync_time) << ") over the " << times.size()
               << " synchronized cases: min " << times.front() << " s, median " << times[times.size() / 2]
               << " s, max " << times.back() << " s\n";
+  }
+  if (spec.compares_other_leg) {
+    // The gait study's measure (docs/gait.md): how close the slave came to the other leg.
+    std::array<std::vector<double>, 2> rms;
+    for (const CaseResult& r : summary.results) {
+      if (!r.other_leg) continue;
+      for (std::size_t j = 0; j < 2; ++j) rms[j].push_back(r.other_leg->rms_slave[static_cast<int>(j)]);
+    }
+    if (!rms[0].empty()) {
+      std::cout << "  RMS of the other leg minus the slave over the " << rms[0].size() << " cases scored:";
+      for (std::size_t j = 0; j < 2; ++j) {
+        std::sort(rms[j].begin(), rms[j].end());
+        std::cout << (j == 0 ? " hip" : "; knee") << " min " << rms[j].front() << ", median "
+                  << rms[j][rms[j].size() / 2] << ", max " << rms[j].back() << " rad";
+      }
+      std::cout << "\n";
+    }
   }
   std::cout << "  wall time " << std::setprecision(3) << summary.wall_time_s << " s";
   if (ran > 0) std::cout << "; " << case_time / static_cast<double>(ran) << " s per case run now";

@@ -7,7 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <iomanip>
+#include <sstream>
 #include <thread>
 
 #include "../cli/cli_runner.hpp"
@@ -206,6 +209,31 @@ TEST_F(SweepCliTest, AGridDrawsAHeatMapAndALatinHypercubeAHistogram) {
 }
 
 #ifdef LEGSYNC_MPIEXEC
+TEST_F(SweepCliTest, AGaitSweepSaysHowCloseTheSlaveCameToTheOtherLeg) {
+  // scenarios/walking.toml compares the slave with the left leg: the summary gives the spread
+  // of that RMS over the cases scored, as the table holds it.
+  const fs::path file =
+      spec("gait.toml", "base = \"" + (fs::path(LEGSYNC_SCENARIOS) / "walking.toml").string() + "\"" +
+                            "\n\n[design]\ntype = \"grid\"\n\n[[parameters]]\n"
+                            "key = \"slave.controller.boundary_layer\"\nvalues = [0.05, 0.2]\n");
+  const cli_test::CliResult r =
+      legsync("sweep " + quote(file) + " --out " + quote(dir_ / "gait") + " --no-figures --threads 2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string table = read_text(dir_ / "gait" / kSweepTableFile);
+  std::vector<double> hip;
+  for (const std::string& cell : column(table, "rms_other_leg_1")) hip.push_back(std::stod(cell));
+  ASSERT_EQ(hip.size(), 2u);
+  std::sort(hip.begin(), hip.end());
+  std::ostringstream expected;
+  expected << std::setprecision(4) << "RMS of the other leg minus the slave over the 2 cases scored: hip min "
+           << hip[0] << ", median " << hip[1] << ", max " << hip[1] << " rad; knee min ";
+  EXPECT_CONTAINS(r.output, expected.str());
+  // A sweep without an other leg has no such line.
+  const cli_test::CliResult paper = legsync("sweep " + quote(spec("grid.toml", kGridSpec)) + " --out " +
+                                            quote(dir_ / "grid") + " --no-figures");
+  EXPECT_EQ(paper.output.find("other leg"), std::string::npos) << paper.output;
+}
+
 TEST_F(SweepCliTest, TwoMpiRanksWriteTheTableOfOneProcess) {
   const fs::path s = spec("grid.toml", kGridSpec);
   const auto single = legsync("sweep " + quote(s) + " --out " + quote(dir_ / "single") + " --no-figures -q");
