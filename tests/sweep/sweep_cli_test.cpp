@@ -208,7 +208,6 @@ TEST_F(SweepCliTest, AGridDrawsAHeatMapAndALatinHypercubeAHistogram) {
   EXPECT_CONTAINS(lhs.output, "12 ok");
 }
 
-#ifdef LEGSYNC_MPIEXEC
 TEST_F(SweepCliTest, AGaitSweepSaysHowCloseTheSlaveCameToTheOtherLeg) {
   // scenarios/walking.toml compares the slave with the left leg: the summary gives the spread
   // of that RMS over the cases scored, as the table holds it.
@@ -234,6 +233,7 @@ TEST_F(SweepCliTest, AGaitSweepSaysHowCloseTheSlaveCameToTheOtherLeg) {
   EXPECT_EQ(paper.output.find("other leg"), std::string::npos) << paper.output;
 }
 
+#ifdef LEGSYNC_MPIEXEC
 TEST_F(SweepCliTest, TwoMpiRanksWriteTheTableOfOneProcess) {
   const fs::path s = spec("grid.toml", kGridSpec);
   const auto single = legsync("sweep " + quote(s) + " --out " + quote(dir_ / "single") + " --no-figures -q");
